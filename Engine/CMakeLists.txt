@@ -8,6 +8,7 @@ add_library(disc_core STATIC
   StoppingRule.cpp
   Registration.cpp
   backends/BackendFactory.cpp
+  backends/IBackend.cpp
   backends/cpu/CpuBackend.cpp
   backends/cpu/CpuIntensityCorrection.cpp
   backends/cpu/CpuDemons.cpp

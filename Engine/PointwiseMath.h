@@ -1,16 +1,11 @@
 #pragma once
 // The per-voxel formulas of DISC, written once and compiled for both back ends (host and
 // CUDA device), so that the CPU and GPU paths evaluate the same expressions.
+#include "HostDevice.h"
 #include "Params.h"
 
 #include <cmath>
 #include <cstddef>
-
-#if defined(__CUDACC__)
-#  define DISC_HD __host__ __device__
-#else
-#  define DISC_HD
-#endif
 
 namespace disc
 {

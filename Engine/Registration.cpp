@@ -118,7 +118,13 @@ namespace disc
       backend_.ShiftFixed(static_cast<float>(result.deltaHU));
     }
 
-    CorrectionSettings correction;
+    IterationSettings iteration;
+    iteration.correct = disc;
+    iteration.force = params_.force;
+    iteration.minDifference = static_cast<float>(params_.intensityDifferenceThreshold);
+    iteration.smoothingSigma = params_.smoothingSigma;
+    iteration.stopWindow = params_.stopWindow;
+    iteration.stopEpsilon = params_.stopEpsilon;
     if (disc)
     {
       // Thresholds of the mask, measured before DIR.
@@ -133,6 +139,7 @@ namespace disc
                                            : params_.hu0;
       result.aMin = std::isnan(params_.aMin) ? params_.aMinFactor * result.medianA : params_.aMin;
       result.aMax = std::isnan(params_.aMax) ? params_.aMaxFactor * result.medianA : params_.aMax;
+      CorrectionSettings& correction = iteration.correction;
       correction.patchRadius = params_.patchRadius;
       correction.fillRadius = params_.fillRadius;
       correction.fillH = static_cast<float>(params_.fillH);
@@ -155,57 +162,58 @@ namespace disc
     const std::vector<double> weights = LevelWeights(full, params_.levels);
     double doneBefore = 0;
     result.iterationsPerLevel.assign(params_.levels, 0);
+    result.secondsPerLevel.assign(params_.levels, 0.0);
     for (int level = params_.levels - 1; level >= 0; level--)
     {
       const int shrink = LevelShrink(level);
+      const Clock::time_point levelStart = Clock::now();
       backend_.BeginLevel(LevelGeometry(full, shrink), shrink);
       StoppingRule rule(params_.stopWindow, params_.stopEpsilon);
       int k = 0;
-      while (k < params_.maxIterationsPerLevel)
+      bool converged = false;
+      while (k < params_.maxIterationsPerLevel && !converged)
       {
         if (cancel_ && cancel_->load())
         {
           throw Exception(ErrorKind::Cancelled, "registration cancelled");
         }
-        k++;
-        backend_.WarpMoving();
-        if (disc)
+        const std::vector<IterationStats> batch =
+          backend_.RunIterations(iteration, params_.maxIterationsPerLevel - k, rule.Recent());
+        if (batch.empty() || static_cast<int>(batch.size()) > params_.maxIterationsPerLevel - k)
         {
-          backend_.CorrectIntensity(correction);
+          throw Exception(ErrorKind::Internal, "back end ran no or too many iterations");
         }
-        backend_.UpdateField(params_.force, disc,
-                             static_cast<float>(params_.intensityDifferenceThreshold));
-        backend_.SmoothField(params_.smoothingSigma);
-        const IterationStats stats = backend_.ReadStats();
-
-        IterationRecord record;
-        record.level = level;
-        record.iteration = k;
-        // No update at all is convergence, whatever the field; a zero field with an update
-        // leaves l undefined.
-        record.l = stats.sumField > 0 ? stats.sumUpdate / stats.sumField
-                                      : (stats.sumUpdate == 0 ? 0.0 : NAN);
-        if (disc && stats.validCount > 0)
+        const double seconds = SecondsSince(start);
+        for (const IterationStats& stats : batch)
         {
-          record.meanA = stats.sumA / stats.validCount;
-          record.meanB = stats.sumB / stats.validCount;
-          record.maskedFraction = stats.maskedCount / stats.validCount;
-          record.fillPasses = stats.fillPasses;
-        }
-        record.seconds = SecondsSince(start);
-        result.log.push_back(record);
-
-        if (progress_)
-        {
-          const double within = static_cast<double>(k) / params_.maxIterationsPerLevel;
-          progress_({doneBefore + weights[level] * within, level, k});
-        }
-        if (rule.AddAndCheck(record.l))
-        {
-          break;
+          if (converged)
+          {
+            throw Exception(ErrorKind::Internal, "back end ran past the stopping rule");
+          }
+          k++;
+          IterationRecord record;
+          record.level = level;
+          record.iteration = k;
+          record.l = RelativeUpdate(stats.sumUpdate, stats.sumField);
+          if (disc && stats.validCount > 0)
+          {
+            record.meanA = stats.sumA / stats.validCount;
+            record.meanB = stats.sumB / stats.validCount;
+            record.maskedFraction = stats.maskedCount / stats.validCount;
+            record.fillPasses = stats.fillPasses;
+          }
+          record.seconds = seconds;
+          result.log.push_back(record);
+          if (progress_)
+          {
+            const double within = static_cast<double>(k) / params_.maxIterationsPerLevel;
+            progress_({doneBefore + weights[level] * within, level, k});
+          }
+          converged = rule.AddAndCheck(record.l);
         }
       }
       result.iterationsPerLevel[level] = k;
+      result.secondsPerLevel[level] = SecondsSince(levelStart);
       doneBefore += weights[level];
       std::ostringstream s;
       s << "level " << level << " (" << LevelGeometry(full, shrink).size[0] << "x"

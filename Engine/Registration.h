@@ -24,7 +24,7 @@ namespace disc
     double meanB = NAN;   // DISC only
     double maskedFraction = NAN;  // share of valid voxels masked by xi (DISC only)
     int fillPasses = 0;
-    double seconds = 0;   // since the start of the DIR
+    double seconds = 0;   // since the start of the DIR, when the back end returned this iteration
   };
 
   struct ProgressInfo
@@ -56,6 +56,7 @@ namespace disc
     double aMin = NAN;
     double aMax = NAN;
     std::vector<int> iterationsPerLevel;  // index = level
+    std::vector<double> secondsPerLevel;  // index = level: from its set-up to its last iteration
     std::vector<IterationRecord> log;
     std::string backend;
     double seconds = 0;
@@ -68,7 +69,8 @@ namespace disc
 
     void SetLogSink(LogSink sink);
     void SetProgressCallback(ProgressCallback callback);
-    // Checked once per iteration; when it becomes true Run throws Exception(Cancelled).
+    // Checked before each batch of iterations (one on the CPU); when it becomes true Run
+    // throws Exception(Cancelled).
     void SetCancelFlag(const std::atomic<bool>* cancel);
 
     RegistrationResult Run(const RegistrationInputs& inputs);

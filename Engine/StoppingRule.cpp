@@ -1,6 +1,6 @@
 #include "StoppingRule.h"
 
-#include <cmath>
+#include <algorithm>
 
 namespace disc
 {
@@ -18,7 +18,14 @@ namespace disc
     {
       return false;
     }
-    const double earlier = history_[k - window_];
-    return std::isfinite(earlier) && std::isfinite(l) && earlier - l <= epsilon_;
+    return StopRuleFires(history_[k - window_], l, epsilon_);
+  }
+
+  std::vector<double> StoppingRule::Recent() const
+  {
+    std::vector<double> recent(window_, NAN);
+    const size_t n = std::min(history_.size(), static_cast<size_t>(window_));
+    std::copy(history_.end() - n, history_.end(), recent.end() - n);
+    return recent;
   }
 }

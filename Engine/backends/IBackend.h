@@ -11,6 +11,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace disc
 {
@@ -35,6 +36,18 @@ namespace disc
     double maskedCount = 0; // voxels the mask xi rejected before the fill (DISC only)
     double unfilledCount = 0; // masked voxels no fill pass reached: a = 1, b = 0 (DISC only)
     int fillPasses = 0;     // fill passes run (DISC only)
+  };
+
+  // One iteration as the driver resolved it, and the level's stopping rule.
+  struct IterationSettings
+  {
+    bool correct = false;  // DISC: CorrectIntensity before the update, which then uses S'
+    CorrectionSettings correction;
+    ForceType force = ForceType::Double;
+    float minDifference = 1;
+    double smoothingSigma = 3;
+    int stopWindow = 10;
+    double stopEpsilon = 1e-4;
   };
 
   class IBackend
@@ -70,6 +83,15 @@ namespace disc
     virtual void UpdateField(ForceType force, bool corrected, float minDifference) = 0;
     virtual void SmoothField(double sigmaVoxels) = 0;               // separable Gaussian of u
     virtual IterationStats ReadStats() = 0;
+
+    // Runs iterations of the current level, the steps above in order, and returns their
+    // stats: at least one, at most `count`, and none after the one at which the stopping rule
+    // fires (StoppingRule.h, continuing `recentL`, the level's last stopWindow values of l).
+    // This default runs one iteration. The CUDA back end queues a batch and evaluates the
+    // rule on the device, so that the host waits once per batch instead of per iteration.
+    virtual std::vector<IterationStats> RunIterations(const IterationSettings& settings,
+                                                      int count,
+                                                      const std::vector<double>& recentL);
 
     // Results on the current level's grid (full resolution after the last level).
     virtual DisplacementField DownloadField() = 0;   // components along the image axes, mm

@@ -2,6 +2,7 @@
 
 #include "Pyramid.h"
 #include "backends/BackendFactory.h"
+#include "backends/cuda/CudaBackend.h"
 
 #include <algorithm>
 #include <chrono>
@@ -29,7 +30,8 @@ namespace disc
                std::to_string(g.size[2]);
       }
 
-      // Per level, the median time between consecutive iterations of the convergence log.
+      // Per level, its wall time over its iterations (the CUDA back end returns iterations in
+      // batches, so the log's time stamps come in steps).
       std::vector<LevelSummary> Levels(const RegistrationResult& r, const Geometry& full)
       {
         std::vector<LevelSummary> levels;
@@ -39,15 +41,7 @@ namespace disc
           s.level = level;
           s.grid = GridName(LevelGeometry(full, LevelShrink(level)));
           s.iterations = r.iterationsPerLevel[level];
-          std::vector<double> steps;
-          for (size_t i = 1; i < r.log.size(); i++)
-          {
-            if (r.log[i].level == level && r.log[i - 1].level == level)
-            {
-              steps.push_back(1e3 * (r.log[i].seconds - r.log[i - 1].seconds));
-            }
-          }
-          s.msPerIteration = Median(steps);
+          s.msPerIteration = 1e3 * r.secondsPerLevel[level] / std::max(1, s.iterations);
           levels.push_back(s);
         }
         return levels;
@@ -75,7 +69,8 @@ namespace disc
       }
     }
 
-    RunSummary RunRegistration(const BenchCase& c, Mode mode, DeviceChoice device, int repeat)
+    RunSummary RunRegistration(const BenchCase& c, Mode mode, DeviceChoice device, int repeat,
+                               bool cudaGraphs)
     {
       RegistrationParams params;
       params.mode = mode;
@@ -87,7 +82,9 @@ namespace disc
       const int runs = device == DeviceChoice::Cpu ? repeat : repeat + 1;
       for (int r = 0; r < runs; r++)
       {
-        auto backend = CreateBackend(device, LogSink());
+        auto backend = device == DeviceChoice::Cuda && !cudaGraphs
+                         ? CreateCudaBackend(LogSink(), false)
+                         : CreateBackend(device, LogSink());
         DeformableRegistration registration(params, *backend);
         const auto start = std::chrono::steady_clock::now();
         summary.result = registration.Run(inputs);

@@ -18,7 +18,7 @@ namespace disc
       int level = 0;
       std::string grid;
       int iterations = 0;
-      double msPerIteration = 0;  // median over the level's iterations
+      double msPerIteration = 0;  // the level's wall time over its iterations
     };
 
     struct RunSummary
@@ -33,7 +33,9 @@ namespace disc
     };
 
     // One untimed warm-up run (module loading, first-touch), then `repeat` timed runs.
-    RunSummary RunRegistration(const BenchCase& c, Mode mode, DeviceChoice device, int repeat);
+    // `cudaGraphs` off: the CUDA back end launches each kernel itself (for comparison).
+    RunSummary RunRegistration(const BenchCase& c, Mode mode, DeviceChoice device, int repeat,
+                               bool cudaGraphs = true);
 
     struct FieldDifference
     {

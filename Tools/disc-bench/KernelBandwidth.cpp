@@ -1,6 +1,7 @@
 #include "KernelBandwidth.h"
 
 #include "GaussianKernel.h"
+#include "Params.h"
 #include "backends/cuda/DeviceBuffer.h"
 #include "backends/cuda/Launchers.cuh"
 #include "backends/cuda/PinnedBuffer.h"
@@ -81,10 +82,9 @@ namespace disc
       DeviceBuffer<float> fixed(n), moving(n), warped(n), corrected(n), a(n), b(n), spare(n);
       DeviceBuffer<uint8_t> valid(n);
       DeviceBuffer<uint16_t> state(n);
-      std::array<DeviceBuffer<float>, 3> field;
+      std::array<DeviceBuffer<float>, 3> field, other;
       DeviceBuffer<double> sums(4);
-      DeviceBuffer<unsigned long long> unknown(cuda::kMaxFillPasses + 1),
-        filled(cuda::kMaxFillPasses + 1);
+      DeviceBuffer<cuda::FillProgress> progress(1);
       fixed.Upload(c.cbct.voxels.data(), n, s);
       moving.Upload(c.ct.voxels.data(), n, s);
       valid.Upload(c.valid.voxels.data(), n, s);
@@ -92,18 +92,20 @@ namespace disc
       {
         field[k].Allocate(n);
         field[k].Upload(c.truth.axis[k].data(), n, s);  // a realistic field to warp with
+        other[k].Allocate(n);
       }
       const float* fieldIn[3] = {field[0].Get(), field[1].Get(), field[2].Get()};
-      float* fieldOut[3] = {field[0].Get(), field[1].Get(), field[2].Get()};
+      const cuda::FieldPair pair{{field[0].Get(), field[1].Get(), field[2].Get()},
+                                 {other[0].Get(), other[1].Get(), other[2].Get()}};
       const std::array<float, 3> spacing{{float(g.spacing[0]), float(g.spacing[1]),
                                           float(g.spacing[2])}};
       const std::array<float, 3> inverse{{1 / spacing[0], 1 / spacing[1], 1 / spacing[2]}};
-      const cuda::FillCounters counters{unknown.Get(), filled.Get()};
-      const std::vector<float> gaussian = GaussianKernel(1.5);
+      const RegistrationParams defaults;
+      const std::vector<float> gaussian = GaussianKernel(defaults.smoothingSigma);
       DeviceBuffer<float> weights(gaussian.size());
       weights.Upload(gaussian.data(), gaussian.size(), s);
       const int taps = static_cast<int>(gaussian.size());
-      constexpr int kFillBatch = 32;
+      const cuda::FillLaunch fillLaunch = cuda::PrepareFill(defaults.fillRadius);
 
       EventTimer timer;
       auto add = [&](const char* name, double bytesPerVoxel, double ms) {
@@ -115,14 +117,14 @@ namespace disc
         report.kernels.push_back(t);
       };
       auto coefficients = [&]() {
-        CheckCuda(cudaMemsetAsync(unknown.Get(), 0, (kFillBatch + 1) * 8, s), "memset");
-        CheckCuda(cudaMemsetAsync(filled.Get(), 0, (kFillBatch + 1) * 8, s), "memset");
-        cuda::LaunchCoefficients(fixed.Get(), warped.Get(), valid.Get(), e, {{1, 1, 1}}, 160.0f,
-                                 0.5f, 1.5f, a.Get(), b.Get(), state.Get(), counters, s);
+        progress.Zero(1, s);
+        cuda::LaunchCoefficients(fixed.Get(), warped.Get(), valid.Get(), e, defaults.patchRadius,
+                                 160.0f, 0.5f, 1.5f, a.Get(), b.Get(), state.Get(),
+                                 progress.Get(), nullptr, s);
       };
       auto fill = [&]() {
-        cuda::LaunchFillPasses(fixed.Get(), e, {{3, 3, 1}}, 1e-4f, a.Get(), b.Get(), state.Get(),
-                               counters, 1, kFillBatch, s);
+        cuda::LaunchFill(fillLaunch, fixed.Get(), e, 1e-4f, a.Get(), b.Get(), state.Get(),
+                         progress.Get(), nullptr, s);
       };
 
       // Read 4 B and write 4 B per voxel: the practical ceiling.
@@ -132,50 +134,43 @@ namespace disc
       }) * 1e-3) / 1e9;
       // u (12) + M (4, each voxel fetched about once) read, W (4) written.
       add("warp", 20, timer.Median(s, repetitions, [&]() {
-        cuda::LaunchWarp(moving.Get(), fieldIn, e, inverse, warped.Get(), s);
+        cuda::LaunchWarp(moving.Get(), fieldIn, e, inverse, warped.Get(), nullptr, s);
       }));
       // W, S (8) and valid (1) read; a, b (8) and the fill state (2) written.
       add("coefficients+mask", 19, timer.Median(s, repetitions, coefficients));
-      // Per pass: the fill state (2) read; masked voxels' neighbourhoods are few.
+      // Per pass: the fill state (2) read; masked voxels' neighbourhoods come on top.
       const double fillMs = timer.Median(s, repetitions, fill, coefficients);
-      std::vector<unsigned long long> hostUnknown(kFillBatch + 1), hostFilled(kFillBatch + 1);
-      CheckCuda(cudaMemcpy(hostUnknown.data(), unknown.Get(), (kFillBatch + 1) * 8,
-                           cudaMemcpyDeviceToHost), "download");
-      CheckCuda(cudaMemcpy(hostFilled.data(), filled.Get(), (kFillBatch + 1) * 8,
-                           cudaMemcpyDeviceToHost), "download");
-      report.fillPasses = 0;
-      while (report.fillPasses < kFillBatch && hostUnknown[report.fillPasses] > 0 &&
-             (report.fillPasses == 0 || hostFilled[report.fillPasses] > 0))
-      {
-        report.fillPasses++;
-      }
+      cuda::FillProgress counts{};
+      progress.Download(&counts, 1, s);
+      stream.Synchronize("fill counters");
+      report.fillPasses = counts.passes;
+      report.maskedFraction = static_cast<double>(counts.masked) / static_cast<double>(n);
       add("fill (all passes)", 2.0 * std::max(1, report.fillPasses), fillMs);
       // S, a, b (12) and valid (1) read; S' (4) written.
       add("apply a S + b", 17, timer.Median(s, repetitions, [&]() {
         cuda::LaunchApplyCorrection(fixed.Get(), a.Get(), b.Get(), valid.Get(), n,
-                                    corrected.Get(), sums.Get(), s);
+                                    corrected.Get(), sums.Get(), nullptr, s);
       }));
-      // S', W (8), valid (1) and u (12) read; u (12) written.
+      // S', W (8), valid (1) and u (12) read; u (12) written to the other slot set.
       add("demons update", 33, timer.Median(s, repetitions, [&]() {
         cuda::LaunchDemonsUpdate(corrected.Get(), warped.Get(), valid.Get(), e, spacing,
-                                 1.0f, 0, 1.0f, fieldOut, sums.Get(), s);
+                                 1.0f, 0, 1.0f, pair, sums.Get(), nullptr, s);
       }));
-      const char* axes[3] = {"gaussian x (1 component)", "gaussian y (1 component)",
-                             "gaussian z (1 component)"};
+      const char* axes[3] = {"gaussian x (3 components)", "gaussian y (3 components)",
+                             "gaussian z (3 components)"};
       for (int axis = 0; axis < 3; axis++)
       {
-        add(axes[axis], 8, timer.Median(s, repetitions, [&]() {
-          cuda::LaunchConvolve(field[0].Get(), spare.Get(), e, axis, weights.Get(), taps, s);
+        add(axes[axis], 24, timer.Median(s, repetitions, [&]() {
+          cuda::LaunchConvolve(pair, e, axis, weights.Get(), taps, nullptr, s);
         }));
       }
       stream.Synchronize("kernel timing");
 
-      // One DISC iteration = warp, coefficients, fill, apply, update, 3 components x 3 axes.
+      // One DISC iteration = warp, coefficients, fill, apply, update, three Gaussian axes.
       for (const KernelTiming& t : report.kernels)
       {
-        const int times = t.name.rfind("gaussian", 0) == 0 ? 3 : 1;
-        report.iterationBytesPerVoxel += times * t.bytesPerVoxel;
-        report.iterationKernelMs += times * t.ms;
+        report.iterationBytesPerVoxel += t.bytesPerVoxel;
+        report.iterationKernelMs += t.ms;
       }
       report.iterationFloorMs = report.iterationBytesPerVoxel * n / (report.copyGBs * 1e9) * 1e3;
       return report;

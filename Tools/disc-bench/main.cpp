@@ -196,10 +196,14 @@ int main(int argc, char** argv)
       if (options.cuda)
       {
         cudaDisc = RunRegistration(c, Mode::Disc, DeviceChoice::Cuda, options.repeat);
+        const RunSummary cudaDiscNoGraphs =
+          RunRegistration(c, Mode::Disc, DeviceChoice::Cuda, options.repeat, false);
         cudaDemons = RunRegistration(c, Mode::Demons, DeviceChoice::Cuda, options.repeat);
         PrintRun("CUDA DISC", cudaDisc, published * kPublishedDiscSeconds);
+        PrintRun("CUDA DISC, no graphs", cudaDiscNoGraphs, published * kPublishedDiscSeconds);
         PrintRun("CUDA plain demons", cudaDemons, published * kPublishedDemonsSeconds);
         WriteRun(json, "cudaDisc", cudaDisc, published * kPublishedDiscSeconds);
+        WriteRun(json, "cudaDiscWithoutGraphs", cudaDiscNoGraphs, published * kPublishedDiscSeconds);
         WriteRun(json, "cudaDemons", cudaDemons, published * kPublishedDemonsSeconds);
       }
 
@@ -269,14 +273,17 @@ int main(int argc, char** argv)
       }
       const double fullLevelMs = cudaDisc.levels.empty() ? NAN : cudaDisc.levels.back().msPerIteration;
       std::printf("  DISC iteration at full resolution: %.1f B/voxel -> floor %.3f ms at copy "
-                  "bandwidth; kernels %.3f ms; measured %.3f ms (%.2fx the floor; fill %d passes)\n",
+                  "bandwidth; kernels %.3f ms; measured %.3f ms (%.2fx the floor); fill %d passes "
+                  "over %.0f%% masked voxels\n",
                   bw.iterationBytesPerVoxel, bw.iterationFloorMs, bw.iterationKernelMs,
-                  fullLevelMs, fullLevelMs / bw.iterationFloorMs, bw.fillPasses);
+                  fullLevelMs, fullLevelMs / bw.iterationFloorMs, bw.fillPasses,
+                  100 * bw.maskedFraction);
       json.BeginObject("kernels");
       json.String("device", bw.device);
       json.Number("peakGBs", bw.peakGBs);
       json.Number("copyGBs", bw.copyGBs);
       json.Number("fillPasses", bw.fillPasses);
+      json.Number("maskedFraction", bw.maskedFraction);
       json.Number("iterationBytesPerVoxel", bw.iterationBytesPerVoxel);
       json.Number("iterationFloorMs", bw.iterationFloorMs);
       json.Number("iterationKernelMs", bw.iterationKernelMs);

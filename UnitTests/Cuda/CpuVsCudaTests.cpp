@@ -246,6 +246,43 @@ namespace disc
     EXPECT_GE(mostFillPasses, 2);  // the gas pocket takes more than one Jacobi pass
   }
 
+  // The generic coefficient kernel (patch radius 2), the fill's shared tile with opted-in
+  // shared memory (radius 6, 6, 3) and the fill without a tile (radius 10: too large for one).
+  TEST_F(CpuVsCuda, NonDefaultPatchAndFillRadiiAgree)
+  {
+    const test::CudaTestPair pair = test::MakeCudaTestPair(kSize, kSpacing, true);
+    const Geometry& full = pair.cbct.geometry;
+    for (const auto& radii : {std::array<std::array<int, 3>, 2>{{{{2, 2, 2}}, {{3, 3, 1}}}},
+                              std::array<std::array<int, 3>, 2>{{{{1, 1, 1}}, {{6, 6, 3}}}},
+                              std::array<std::array<int, 3>, 2>{{{{1, 1, 1}}, {{10, 10, 10}}}}})
+    {
+      SCOPED_TRACE(radii[0][0] * 100 + radii[1][0]);
+      CorrectionSettings settings;
+      settings.patchRadius = radii[0];
+      settings.fillRadius = radii[1];
+      settings.hu0 = 60;  // many masked voxels, so that the fill has work
+      for (auto* backend : {cpu_.get(), cuda_.get()})
+      {
+        backend->SetInputs(pair.cbct, pair.ct, pair.valid);
+        backend->BeginLevel(LevelGeometry(full, 1), 1);
+        backend->WarpMoving();
+        backend->CorrectIntensity(settings);
+      }
+      const IterationStats sc = cpu_->ReadStats(), sg = cuda_->ReadStats();
+      EXPECT_GT(sc.maskedCount, 0.05 * sc.validCount);
+      EXPECT_NEAR(sc.maskedCount, sg.maskedCount, 2e-3 * sc.validCount);
+      EXPECT_NEAR(sc.fillPasses, sg.fillPasses, 1);
+      EXPECT_EQ(sc.unfilledCount, sg.unfilledCount);
+      const Difference a = Compare(cpu_->DownloadA().voxels, cuda_->DownloadA().voxels, 1e-3);
+      const Difference corrected = Compare(cpu_->DownloadCorrected().voxels,
+                                           cuda_->DownloadCorrected().voxels, 0.5);
+      Report("a", a);
+      Report("corrected (HU)", corrected);
+      EXPECT_LT(a.fractionAbove, 2e-3);
+      EXPECT_LT(corrected.fractionAbove, 2e-3);
+    }
+  }
+
   namespace
   {
     struct Runs
@@ -311,6 +348,30 @@ namespace disc
     params.stopWindow = 1000;
     const Runs runs = RegisterOnBoth(*cpu_, *cuda_, params, pair);
     ExpectSameRegistration(runs, 1e-3, 1e-4);
+  }
+
+  // Graph replay and kernel-by-kernel launches queue the same kernels on the same data.
+  TEST_F(CpuVsCuda, GraphsChangeNothing)
+  {
+    const test::CudaTestPair pair = test::MakeCudaTestPair(kSize, kSpacing, true);
+    RegistrationParams params;
+    params.maxIterationsPerLevel = 40;  // more than one batch per level
+    std::vector<std::string> warnings;
+    auto launched = CreateCudaBackend(LogSink(), false);
+    auto graphs = CreateCudaBackend([&](LogLevel level, const std::string& message) {
+      if (level != LogLevel::Info)
+      {
+        warnings.push_back(message);
+      }
+    });
+    const RegistrationInputs inputs{&pair.cbct, &pair.ct, &pair.valid};
+    const RegistrationResult one = DeformableRegistration(params, *launched).Run(inputs);
+    const RegistrationResult two = DeformableRegistration(params, *graphs).Run(inputs);
+    EXPECT_TRUE(warnings.empty()) << warnings.front();  // the capture worked
+    EXPECT_EQ(one.iterationsPerLevel, two.iterationsPerLevel);
+    const Difference field = CompareFields(one.field, two.field);
+    Report("field (mm)", field);
+    EXPECT_LT(field.max, 1e-5);  // only the atomic sums' order may differ
   }
 
   TEST_F(CpuVsCuda, StoppingRuleEndsTheLevelsAtTheSameIteration)

@@ -46,3 +46,33 @@ TEST(StoppingRule, StopsWhenLRises)
   EXPECT_FALSE(rule.AddAndCheck(0.1));
   EXPECT_TRUE(rule.AddAndCheck(0.3));
 }
+
+TEST(StoppingRule, RecentHoldsTheLastWindowOfLOldestFirst)
+{
+  StoppingRule rule(3, 1e-4);
+  std::vector<double> recent = rule.Recent();
+  ASSERT_EQ(recent.size(), 3u);
+  EXPECT_TRUE(std::isnan(recent[0]) && std::isnan(recent[1]) && std::isnan(recent[2]));
+  rule.AddAndCheck(0.5);
+  rule.AddAndCheck(0.4);
+  recent = rule.Recent();
+  EXPECT_TRUE(std::isnan(recent[0]));
+  EXPECT_EQ(recent[1], 0.5);
+  EXPECT_EQ(recent[2], 0.4);
+  rule.AddAndCheck(0.3);
+  rule.AddAndCheck(0.2);
+  EXPECT_EQ(rule.Recent(), (std::vector<double>{0.4, 0.3, 0.2}));
+  // The rule of a back end continuing from Recent() decides as this one does: the NaN padding
+  // stands for "window not yet full".
+  EXPECT_FALSE(StopRuleFires(NAN, 0.2, 1e-4));
+  EXPECT_TRUE(StopRuleFires(0.2, 0.2, 1e-4));
+  EXPECT_FALSE(StopRuleFires(0.2, INFINITY, 1e-4));
+  EXPECT_FALSE(StopRuleFires(INFINITY, 0.2, 1e-4));
+}
+
+TEST(StoppingRule, RelativeUpdateIsZeroWithoutMotionAndUndefinedForAZeroField)
+{
+  EXPECT_EQ(RelativeUpdate(0, 0), 0.0);
+  EXPECT_TRUE(std::isnan(RelativeUpdate(1, 0)));
+  EXPECT_DOUBLE_EQ(RelativeUpdate(1, 4), 0.25);
+}

@@ -7,6 +7,7 @@ add_library(disc_cuda STATIC
   CudaDevice.cpp
   DemonsForce.cu
   IntensityCorrection.cu
+  IterationRecord.cu
   Pyramid.cu
   Reductions.cu
   Smoothing.cu

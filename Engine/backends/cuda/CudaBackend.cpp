@@ -14,31 +14,57 @@ namespace disc
 {
   namespace
   {
-    // The fill runs in batches of passes between two reads of its counters; a batch is sized
-    // from the previous correction's pass count, so one read usually suffices.
-    constexpr int kMaxFillBatch = 64;
+    // Iterations queued between two host waits: long enough to hide the launches of a coarse
+    // level, short enough that cancelling and progress stay prompt on a large grid.
+    constexpr int kMaxBatch = 32;
 
     cuda::Extent ExtentOf(const Geometry& g)
     {
       return cuda::Extent{g.size[0], g.size[1], g.size[2]};
     }
 
-    // Did pass p run, given the counters after pass p - 1?
-    bool PassRan(int p, unsigned long long unknownBefore, unsigned long long filledBefore)
+    bool SameSettings(const IterationSettings& x, const IterationSettings& y)
     {
-      return unknownBefore > 0 && (p == 1 || filledBefore > 0);
+      const CorrectionSettings& cx = x.correction;
+      const CorrectionSettings& cy = y.correction;
+      return x.correct == y.correct && x.force == y.force &&
+             x.minDifference == y.minDifference && x.smoothingSigma == y.smoothingSigma &&
+             x.stopWindow == y.stopWindow && x.stopEpsilon == y.stopEpsilon &&
+             cx.patchRadius == cy.patchRadius && cx.fillRadius == cy.fillRadius &&
+             cx.fillH == cy.fillH && cx.hu0 == cy.hu0 && cx.aMin == cy.aMin &&
+             cx.aMax == cy.aMax;
+    }
+
+    IterationStats ToStats(const cuda::IterationSums& sums, double validCount)
+    {
+      IterationStats stats;
+      stats.sumUpdate = sums.sumUpdate;
+      stats.sumField = sums.sumField;
+      stats.sumA = sums.sumA;
+      stats.sumB = sums.sumB;
+      stats.validCount = validCount;
+      stats.maskedCount = sums.masked;
+      stats.unfilledCount = sums.unfilled;
+      stats.fillPasses = sums.fillPasses;
+      return stats;
     }
   }
 
-  CudaBackend::CudaBackend(const LogSink& log) :
+  CudaBackend::CudaBackend(const LogSink& log, bool captureGraphs) :
     log_(log),
-    sums_(Sum_Count),
-    hostSums_(Sum_Count),
-    fillUnknown_(cuda::kMaxFillPasses + 1),
-    fillFilled_(cuda::kMaxFillPasses + 1),
-    hostFill_(2 * (kMaxFillBatch + 1)),
+    sums_(cuda::Sum_Count),
+    hostSums_(cuda::Sum_Count),
+    fill_(1),
+    hostFill_(1),
+    halt_(1),
+    ran_(1),
+    hostRan_(1),
+    records_(kMaxBatch),
+    hostRecords_(kMaxBatch),
+    captureGraphs_(captureGraphs),
     gaussianWeights_(cuda::kMaxGaussianTaps)
   {
+    halt_.Zero(1, stream_.Get());
   }
 
   std::string CudaBackend::Name() const
@@ -66,7 +92,12 @@ namespace disc
 
   float* CudaBackend::Field(int component) const
   {
-    return fieldSlots_[fieldSlot_[component]].Get();
+    return fieldSlots_[3 * fieldSet_ + component].Get();
+  }
+
+  float* CudaBackend::OtherField(int component) const
+  {
+    return fieldSlots_[3 * (1 - fieldSet_) + component].Get();
   }
 
   void CudaBackend::SetInputs(const Image& fixed, const Image& moving, const Mask& valid)
@@ -100,7 +131,6 @@ namespace disc
     coarseFixed_.Allocate(coarse);
     coarseMoving_.Allocate(coarse);
     coarseValid_.Allocate(coarse);
-    upsampleSource_.Allocate(3 * coarse);
     for (auto* buffer : {&warped_, &corrected_, &a_, &b_})
     {
       buffer->Allocate(n);
@@ -122,20 +152,20 @@ namespace disc
   {
     RequireInputs("ValidMeans");
     cudaStream_t s = stream_.Get();
-    CheckCuda(cudaMemsetAsync(sums_.Get() + Sum_MeanFixed, 0, 3 * sizeof(double), s),
+    CheckCuda(cudaMemsetAsync(sums_.Get() + cuda::Sum_MeanFixed, 0, 3 * sizeof(double), s),
               "cudaMemsetAsync");
     cuda::LaunchValidSums(fullFixed_.Get(), fullMoving_.Get(), fullValid_.Get(), full_.Count(),
-                          sums_.Get() + Sum_MeanFixed, s);
-    CheckCuda(cudaMemcpyAsync(hostSums_.Get() + Sum_MeanFixed, sums_.Get() + Sum_MeanFixed,
+                          sums_.Get() + cuda::Sum_MeanFixed, s);
+    CheckCuda(cudaMemcpyAsync(hostSums_.Get() + cuda::Sum_MeanFixed, sums_.Get() + cuda::Sum_MeanFixed,
                               3 * sizeof(double), cudaMemcpyDeviceToHost, s),
               "download of the means");
     stream_.Synchronize("ValidMeans");
-    const double count = hostSums_[Sum_MeanCount];
+    const double count = hostSums_[cuda::Sum_MeanCount];
     if (count == 0)
     {
       return {{NAN, NAN}};
     }
-    return {{hostSums_[Sum_MeanFixed] / count, hostSums_[Sum_MeanMoving] / count}};
+    return {{hostSums_[cuda::Sum_MeanFixed] / count, hostSums_[cuda::Sum_MeanMoving] / count}};
   }
 
   void CudaBackend::ShiftFixed(float delta)
@@ -185,18 +215,6 @@ namespace disc
     }
     cudaStream_t s = stream_.Get();
 
-    // The coarser level's field moves aside before the slots are reused.
-    if (previousShrink > 0)
-    {
-      upsampleSource_.Allocate(3 * previous.Count());
-      for (int c = 0; c < 3; c++)
-      {
-        CheckCuda(cudaMemcpyAsync(upsampleSource_.Get() + c * previous.Count(), Field(c),
-                                  previous.Count() * sizeof(float), cudaMemcpyDeviceToDevice, s),
-                  "copy of the coarse field");
-      }
-    }
-
     grid_ = grid;
     extent_ = extent;
     shrink_ = shrink;
@@ -204,14 +222,16 @@ namespace disc
                       grid.spacing[2] * grid.spacing[2]) / 3.0;
     invK_ = static_cast<float>(1.0 / k);
     // A new level starts with no iteration sums (as the CPU's fresh level) and a new count.
-    CheckCuda(cudaMemsetAsync(sums_.Get(), 0, (Sum_Valid + 1) * sizeof(double), s),
+    CheckCuda(cudaMemsetAsync(sums_.Get(), 0, (cuda::Sum_Valid + 1) * sizeof(double), s),
               "cudaMemsetAsync");
+    fill_.Zero(1, s);
+    graph_.Reset();
     if (shrink == 1)
     {
       fixed_ = fullFixed_.Get();
       moving_ = fullMoving_.Get();
       valid_ = fullValid_.Get();
-      cuda::LaunchCountValid(valid_, n, sums_.Get() + Sum_Valid, s);
+      cuda::LaunchCountValid(valid_, n, sums_.Get() + cuda::Sum_Valid, s);
     }
     else
     {
@@ -220,7 +240,7 @@ namespace disc
       coarseValid_.Allocate(n);
       cuda::LaunchDownsample(fullFixed_.Get(), fullMoving_.Get(), fullValid_.Get(), full_, shrink,
                              coarseFixed_.Get(), coarseMoving_.Get(), coarseValid_.Get(), extent,
-                             sums_.Get() + Sum_Valid, s);
+                             sums_.Get() + cuda::Sum_Valid, s);
       fixed_ = coarseFixed_.Get();
       moving_ = coarseMoving_.Get();
       valid_ = coarseValid_.Get();
@@ -228,16 +248,17 @@ namespace disc
 
     if (previousShrink > 0)
     {
-      const float* coarse[3] = {upsampleSource_.Get(), upsampleSource_.Get() + previous.Count(),
-                                upsampleSource_.Get() + 2 * previous.Count()};
-      float* fine[3] = {Field(0), Field(1), Field(2)};
-      cuda::LaunchUpsampleField(coarse, previous, previousShrink, fine, extent, shrink, s);
+      // The coarser level's field, still in the current set, sampled into the other one.
+      const cuda::FieldPair field{{Field(0), Field(1), Field(2)},
+                                  {OtherField(0), OtherField(1), OtherField(2)}};
+      cuda::LaunchUpsampleField(field, previous, previousShrink, extent, shrink, s);
+      fieldSet_ = 1 - fieldSet_;
     }
     else
     {
       for (int c = 0; c < 3; c++)
       {
-        fieldSlots_[fieldSlot_[c]].Zero(n, s);
+        CheckCuda(cudaMemsetAsync(Field(c), 0, n * sizeof(float), s), "cudaMemsetAsync");
       }
     }
     cuda::LaunchSetConstant(a_.Get(), n, 1.0f, s);
@@ -246,105 +267,77 @@ namespace disc
     corrected_.Zero(n, s);
     hasCorrection_ = false;
 
-    CheckCuda(cudaMemcpyAsync(hostSums_.Get() + Sum_Valid, sums_.Get() + Sum_Valid,
+    CheckCuda(cudaMemcpyAsync(hostSums_.Get() + cuda::Sum_Valid, sums_.Get() + cuda::Sum_Valid,
                               sizeof(double), cudaMemcpyDeviceToHost, s),
               "download of the valid count");
     stream_.Synchronize("BeginLevel");
-    stats_ = IterationStats();
-    stats_.validCount = hostSums_[Sum_Valid];
+    validCount_ = hostSums_[cuda::Sum_Valid];
   }
 
   void CudaBackend::WarpMoving()
   {
     RequireLevel("WarpMoving");
-    const double validCount = stats_.validCount;
-    stats_ = IterationStats();
-    stats_.validCount = validCount;
     cudaStream_t s = stream_.Get();
-    CheckCuda(cudaMemsetAsync(sums_.Get(), 0, Sum_Valid * sizeof(double), s), "cudaMemsetAsync");
+    CheckCuda(cudaMemsetAsync(sums_.Get(), 0, cuda::Sum_Valid * sizeof(double), s),
+              "cudaMemsetAsync");
     const float* field[3] = {Field(0), Field(1), Field(2)};
     const std::array<float, 3> inverse = {{static_cast<float>(1.0 / grid_.spacing[0]),
                                            static_cast<float>(1.0 / grid_.spacing[1]),
                                            static_cast<float>(1.0 / grid_.spacing[2])}};
-    cuda::LaunchWarp(moving_, field, extent_, inverse, warped_.Get(), s);
+    cuda::LaunchWarp(moving_, field, extent_, inverse, warped_.Get(), halt_.Get(), s);
   }
 
-  void CudaBackend::RunFill(const CorrectionSettings& settings)
+  void CudaBackend::PrepareFill(const std::array<int, 3>& fillRadius)
   {
-    cudaStream_t s = stream_.Get();
-    const float invH2 = 1.0f / (settings.fillH * settings.fillH);
-    const cuda::FillCounters counters{fillUnknown_.Get(), fillFilled_.Get()};
-    unsigned long long* hostUnknown = hostFill_.Get();
-    unsigned long long* hostFilled = hostFill_.Get() + kMaxFillBatch + 1;
-    int first = 1;
-    stats_.fillPasses = 0;
-    while (first <= cuda::kMaxFillPasses)
+    if (fillRadius != fillRadius_)
     {
-      const int count = std::min(fillBatch_, cuda::kMaxFillPasses - first + 1);
-      CheckCuda(cudaMemsetAsync(fillUnknown_.Get() + first, 0, count * sizeof(unsigned long long),
-                                s),
-                "cudaMemsetAsync");
-      CheckCuda(cudaMemsetAsync(fillFilled_.Get() + first, 0, count * sizeof(unsigned long long),
-                                s),
-                "cudaMemsetAsync");
-      cuda::LaunchFillPasses(fixed_, extent_, settings.fillRadius, invH2, a_.Get(), b_.Get(),
-                             fillState_.Get(), counters, first, count, s);
-      // Counters after passes first - 1 .. first + count - 1.
-      const size_t bytes = (count + 1) * sizeof(unsigned long long);
-      CheckCuda(cudaMemcpyAsync(hostUnknown, fillUnknown_.Get() + first - 1, bytes,
-                                cudaMemcpyDeviceToHost, s),
-                "download of the fill counters");
-      CheckCuda(cudaMemcpyAsync(hostFilled, fillFilled_.Get() + first - 1, bytes,
-                                cudaMemcpyDeviceToHost, s),
-                "download of the fill counters");
-      stream_.Synchronize("intensity-weighted fill");
-      if (first == 1)
-      {
-        stats_.maskedCount = static_cast<double>(hostUnknown[0]);
-      }
-      int ran = 0;
-      while (ran < count && PassRan(first + ran, hostUnknown[ran], hostFilled[ran]))
-      {
-        ran++;
-      }
-      stats_.fillPasses += ran;
-      stats_.unfilledCount = static_cast<double>(hostUnknown[ran]);
-      const bool more = ran == count && hostUnknown[ran] > 0 && hostFilled[ran] > 0;
-      if (!more)
-      {
-        break;
-      }
-      first += count;
+      fillLaunch_ = cuda::PrepareFill(fillRadius);
+      fillRadius_ = fillRadius;
     }
-    fillBatch_ = std::min(kMaxFillBatch, std::max(4, stats_.fillPasses + 2));
   }
 
   void CudaBackend::CorrectIntensity(const CorrectionSettings& settings)
   {
     RequireLevel("CorrectIntensity");
+    PrepareFill(settings.fillRadius);
     cudaStream_t s = stream_.Get();
-    CheckCuda(cudaMemsetAsync(fillUnknown_.Get(), 0, sizeof(unsigned long long), s),
-              "cudaMemsetAsync");
-    const cuda::FillCounters counters{fillUnknown_.Get(), fillFilled_.Get()};
+    fill_.Zero(1, s);
     cuda::LaunchCoefficients(fixed_, warped_.Get(), valid_, extent_, settings.patchRadius,
                              settings.hu0, settings.aMin, settings.aMax, a_.Get(), b_.Get(),
-                             fillState_.Get(), counters, s);
-    RunFill(settings);
+                             fillState_.Get(), fill_.Get(), halt_.Get(), s);
+    cuda::LaunchFill(fillLaunch_, fixed_, extent_, 1.0f / (settings.fillH * settings.fillH),
+                     a_.Get(), b_.Get(), fillState_.Get(), fill_.Get(), halt_.Get(), s);
     cuda::LaunchApplyCorrection(fixed_, a_.Get(), b_.Get(), valid_, extent_.Count(),
-                                corrected_.Get(), sums_.Get() + Sum_A, s);
+                                corrected_.Get(), sums_.Get() + cuda::Sum_A, halt_.Get(), s);
     hasCorrection_ = true;
   }
 
   void CudaBackend::UpdateField(ForceType force, bool corrected, float minDifference)
   {
     RequireLevel("UpdateField");
-    float* field[3] = {Field(0), Field(1), Field(2)};
+    const cuda::FieldPair field{{Field(0), Field(1), Field(2)},
+                                {OtherField(0), OtherField(1), OtherField(2)}};
     const std::array<float, 3> spacing = {{static_cast<float>(grid_.spacing[0]),
                                            static_cast<float>(grid_.spacing[1]),
                                            static_cast<float>(grid_.spacing[2])}};
     cuda::LaunchDemonsUpdate(corrected ? corrected_.Get() : fixed_, warped_.Get(), valid_,
                              extent_, spacing, invK_, static_cast<int>(force), minDifference, field,
-                             sums_.Get() + Sum_Update, stream_.Get());
+                             sums_.Get() + cuda::Sum_Update, halt_.Get(), stream_.Get());
+    fieldSet_ = 1 - fieldSet_;
+  }
+
+  void CudaBackend::PrepareGaussian(double sigmaVoxels)
+  {
+    if (sigmaVoxels != gaussianSigma_)
+    {
+      gaussian_ = GaussianKernel(sigmaVoxels);
+      if (gaussian_.size() > static_cast<size_t>(cuda::kMaxGaussianTaps))
+      {
+        throw Exception(ErrorKind::BadParameter, "CUDA back end: smoothing sigma too large");
+      }
+      gaussianWeights_.Upload(gaussian_.data(), gaussian_.size(), stream_.Get());
+      gaussianSigma_ = sigmaVoxels;
+    }
   }
 
   void CudaBackend::SmoothField(double sigmaVoxels)
@@ -354,27 +347,15 @@ namespace disc
     {
       return;
     }
-    cudaStream_t s = stream_.Get();
-    if (sigmaVoxels != gaussianSigma_)
-    {
-      gaussian_ = GaussianKernel(sigmaVoxels);
-      if (gaussian_.size() > static_cast<size_t>(cuda::kMaxGaussianTaps))
-      {
-        throw Exception(ErrorKind::BadParameter, "CUDA back end: smoothing sigma too large");
-      }
-      gaussianWeights_.Upload(gaussian_.data(), gaussian_.size(), s);
-      gaussianSigma_ = sigmaVoxels;
-    }
+    PrepareGaussian(sigmaVoxels);
     const int taps = static_cast<int>(gaussian_.size());
-    const float* weights = gaussianWeights_.Get();
-    for (int c = 0; c < 3; c++)
+    for (int axis = 0; axis < 3; axis++)
     {
-      float* component = Field(c);
-      float* spare = fieldSlots_[spareSlot_].Get();
-      cuda::LaunchConvolve(component, spare, extent_, 0, weights, taps, s);
-      cuda::LaunchConvolve(spare, component, extent_, 1, weights, taps, s);
-      cuda::LaunchConvolve(component, spare, extent_, 2, weights, taps, s);
-      std::swap(fieldSlot_[c], spareSlot_);
+      const cuda::FieldPair field{{Field(0), Field(1), Field(2)},
+                                  {OtherField(0), OtherField(1), OtherField(2)}};
+      cuda::LaunchConvolve(field, extent_, axis, gaussianWeights_.Get(), taps, halt_.Get(),
+                           stream_.Get());
+      fieldSet_ = 1 - fieldSet_;
     }
   }
 
@@ -382,15 +363,103 @@ namespace disc
   {
     RequireLevel("ReadStats");
     cudaStream_t s = stream_.Get();
-    CheckCuda(cudaMemcpyAsync(hostSums_.Get(), sums_.Get(), Sum_Valid * sizeof(double),
+    CheckCuda(cudaMemcpyAsync(hostSums_.Get(), sums_.Get(), cuda::Sum_Valid * sizeof(double),
                               cudaMemcpyDeviceToHost, s),
               "download of the iteration sums");
+    fill_.Download(hostFill_.Get(), 1, s);
     stream_.Synchronize("ReadStats");
-    stats_.sumUpdate = hostSums_[Sum_Update];
-    stats_.sumField = hostSums_[Sum_Field];
-    stats_.sumA = hostSums_[Sum_A];
-    stats_.sumB = hostSums_[Sum_B];
-    return stats_;
+    const cuda::FillProgress& fill = hostFill_[0];
+    const cuda::IterationSums sums{hostSums_[cuda::Sum_Update], hostSums_[cuda::Sum_Field],
+                                   hostSums_[cuda::Sum_A], hostSums_[cuda::Sum_B],
+                                   static_cast<double>(fill.masked),
+                                   static_cast<double>(fill.unfilled), fill.passes};
+    return ToStats(sums, validCount_);
+  }
+
+  void CudaBackend::EnqueueIteration(const IterationSettings& settings)
+  {
+    WarpMoving();
+    if (settings.correct)
+    {
+      CorrectIntensity(settings.correction);
+    }
+    UpdateField(settings.force, settings.correct, settings.minDifference);
+    SmoothField(settings.smoothingSigma);
+    cuda::LaunchFinishIteration(sums_.Get(), fill_.Get(), settings.stopWindow,
+                                settings.stopEpsilon, history_.Get(), records_.Get(),
+                                ran_.Get(), halt_.Get(), stream_.Get());
+  }
+
+  std::vector<IterationStats> CudaBackend::RunIterations(const IterationSettings& settings,
+                                                         int count,
+                                                         const std::vector<double>& recentL)
+  {
+    RequireLevel("RunIterations");
+    const int window = settings.stopWindow;
+    if (count < 1 || window < 1 || recentL.size() != static_cast<size_t>(window))
+    {
+      throw Exception(ErrorKind::Internal, "CUDA back end: bad batch of iterations");
+    }
+    const int batch = std::min(count, kMaxBatch);
+    cudaStream_t s = stream_.Get();
+    // Everything a graph refers to exists before it is captured.
+    history_.Allocate(window + kMaxBatch);
+    history_.Upload(recentL.data(), window, s);
+    ran_.Zero(1, s);
+    if (settings.correct)
+    {
+      PrepareFill(settings.correction.fillRadius);
+    }
+    if (settings.smoothingSigma > 0)
+    {
+      PrepareGaussian(settings.smoothingSigma);
+    }
+
+    // A graph needs the field back in its slot set after an iteration: with smoothing, the
+    // update and the three axes swap the sets four times.
+    if (captureGraphs_ && settings.smoothingSigma > 0 &&
+        !(graph_.Ready() && SameSettings(settings, graphSettings_)))
+    {
+      std::string reason;
+      const int set = fieldSet_;
+      if (graph_.Capture(s, [&]() { EnqueueIteration(settings); }, reason))
+      {
+        graphSettings_ = settings;
+      }
+      else
+      {
+        captureGraphs_ = false;
+        if (log_)
+        {
+          log_(LogLevel::Warning,
+               "CUDA back end: iterations are launched one by one (graph capture failed: " +
+                 reason + ")");
+        }
+      }
+      fieldSet_ = set;
+    }
+    for (int i = 0; i < batch; i++)
+    {
+      if (captureGraphs_ && graph_.Ready())
+      {
+        graph_.Launch(s);
+      }
+      else
+      {
+        EnqueueIteration(settings);
+      }
+    }
+    records_.Download(hostRecords_.Get(), batch, s);
+    ran_.Download(hostRan_.Get(), 1, s);
+    halt_.Zero(1, s);  // the steps run again outside batches
+    stream_.Synchronize("a batch of iterations");
+
+    std::vector<IterationStats> stats;
+    for (int i = 0; i < hostRan_[0]; i++)
+    {
+      stats.push_back(ToStats(hostRecords_[i], validCount_));
+    }
+    return stats;
   }
 
   Image CudaBackend::DownloadImage(const float* device) const

@@ -12,7 +12,10 @@
 namespace disc
 {
   // Throws Exception(Device) when no device can be used (no driver, no device, too old).
-  std::unique_ptr<IBackend> CreateCudaBackend(const LogSink& log);
+  // `captureGraphs` replays each level's iteration as a CUDA graph (off: one launch per
+  // kernel, for comparison in the benchmark); either way a batch of iterations is queued
+  // without waiting.
+  std::unique_ptr<IBackend> CreateCudaBackend(const LogSink& log, bool captureGraphs = true);
 
   // True when a CUDA device can run this build's kernels; otherwise why not.
   bool CudaDeviceUsable(std::string& reason);

@@ -1,7 +1,10 @@
 #pragma once
 // The CUDA twin of CpuBackend. Device memory is allocated once, in SetInputs, for the largest
-// level and reused by every level; nothing is allocated inside the iteration loop.
+// level and reused by every level; nothing is allocated inside the iteration loop. Iterations
+// run in batches (RunIterations): queued without a host wait, the stopping rule evaluated on
+// the device, and with `captureGraphs` each level's iteration replayed as one CUDA graph.
 #include "../IBackend.h"
+#include "CudaGraph.h"
 #include "DeviceBuffer.h"
 #include "Launchers.cuh"
 #include "PinnedBuffer.h"
@@ -16,7 +19,7 @@ namespace disc
   class CudaBackend : public IBackend
   {
   public:
-    explicit CudaBackend(const LogSink& log);
+    CudaBackend(const LogSink& log, bool captureGraphs);
 
     std::string Name() const override;
     void SetInputs(const Image& fixed, const Image& moving, const Mask& valid) override;
@@ -29,6 +32,8 @@ namespace disc
     void UpdateField(ForceType force, bool corrected, float minDifference) override;
     void SmoothField(double sigmaVoxels) override;
     IterationStats ReadStats() override;
+    std::vector<IterationStats> RunIterations(const IterationSettings& settings, int count,
+                                              const std::vector<double>& recentL) override;
     DisplacementField DownloadField() override;
     Image DownloadWarped() override;
     Image DownloadCorrected() override;
@@ -36,24 +41,13 @@ namespace disc
     Image DownloadB() override;
 
   private:
-    // Indices into sums_ (device doubles) and the pinned copy.
-    enum Sum
-    {
-      Sum_Update,
-      Sum_Field,
-      Sum_A,
-      Sum_B,
-      Sum_Valid,
-      Sum_MeanFixed,
-      Sum_MeanMoving,
-      Sum_MeanCount,
-      Sum_Count
-    };
-
     void RequireInputs(const char* step) const;
     void RequireLevel(const char* step) const;
-    void RunFill(const CorrectionSettings& settings);
-    float* Field(int component) const;
+    void PrepareGaussian(double sigmaVoxels);
+    void PrepareFill(const std::array<int, 3>& fillRadius);
+    void EnqueueIteration(const IterationSettings& settings);
+    float* Field(int component) const;       // the current field
+    float* OtherField(int component) const;  // the slot set the next step writes
     Image DownloadImage(const float* device) const;
 
     LogSink log_;
@@ -87,25 +81,34 @@ namespace disc
     DeviceBuffer<float> a_;
     DeviceBuffer<float> b_;
     DeviceBuffer<uint16_t> fillState_;
-    // Four slots for the three field components: the spare one is the smoothing scratch,
-    // and slots swap roles instead of copying.
-    std::array<DeviceBuffer<float>, 4> fieldSlots_;
-    std::array<int, 3> fieldSlot_{{0, 1, 2}};
-    int spareSlot_ = 3;
-    DeviceBuffer<float> upsampleSource_;  // the coarser level's field while it is resampled
+    // Two sets of three slots for the field components: the demons update writes the other
+    // set and each smoothing axis alternates, so an iteration ends in the set it began in.
+    std::array<DeviceBuffer<float>, 6> fieldSlots_;
+    int fieldSet_ = 0;
 
-    // Reductions and fill counters.
+    // Reductions, the fill's counters and the batch of iterations.
     DeviceBuffer<double> sums_;
     PinnedBuffer<double> hostSums_;
-    DeviceBuffer<unsigned long long> fillUnknown_;
-    DeviceBuffer<unsigned long long> fillFilled_;
-    PinnedBuffer<unsigned long long> hostFill_;
-    int fillBatch_ = 4;
+    DeviceBuffer<cuda::FillProgress> fill_;
+    PinnedBuffer<cuda::FillProgress> hostFill_;
+    cuda::FillLaunch fillLaunch_;
+    std::array<int, 3> fillRadius_{{-1, -1, -1}};
+    DeviceBuffer<int> halt_;
+    DeviceBuffer<int> ran_;
+    PinnedBuffer<int> hostRan_;
+    DeviceBuffer<double> history_;
+    DeviceBuffer<cuda::IterationSums> records_;
+    PinnedBuffer<cuda::IterationSums> hostRecords_;
+
+    // One iteration of the current level as a graph, for the settings it was captured with.
+    bool captureGraphs_;
+    CudaGraph graph_;
+    IterationSettings graphSettings_;
 
     std::vector<float> gaussian_;
     DeviceBuffer<float> gaussianWeights_;
     double gaussianSigma_ = -1;
 
-    IterationStats stats_;
+    double validCount_ = 0;  // valid voxels of the current level
   };
 }

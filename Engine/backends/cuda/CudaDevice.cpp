@@ -77,12 +77,12 @@ namespace disc
     const size_t n = full.VoxelCount();
     const size_t coarse = LevelGeometry(full, 2).VoxelCount();
     // Full resolution: fixed, moving (4 + 4) and valid (1); per iteration: warped, corrected,
-    // a, b (4 x 4), fill state (2) and four field slots (4 x 4): 43 bytes a voxel. Coarse
-    // level: fixed, moving, valid (9) and the resampled field's source (12) per coarse voxel.
-    return n * (9 + 16 + 2 + 16) + coarse * (9 + 12) + kReserveBytes;
+    // a, b (4 x 4), fill state (2) and two sets of three field slots (6 x 4): 51 bytes a
+    // voxel. Coarse level: fixed, moving and valid (9) per coarse voxel.
+    return n * (9 + 16 + 2 + 24) + coarse * 9 + kReserveBytes;
   }
 
-  std::unique_ptr<IBackend> CreateCudaBackend(const LogSink& log)
+  std::unique_ptr<IBackend> CreateCudaBackend(const LogSink& log, bool captureGraphs)
   {
     cudaDeviceProp properties{};
     std::string reason;
@@ -90,7 +90,7 @@ namespace disc
     {
       throw Exception(ErrorKind::Device, "CUDA back end unavailable: " + reason);
     }
-    auto backend = std::make_unique<CudaBackend>(log);
+    auto backend = std::make_unique<CudaBackend>(log, captureGraphs);
     if (log)
     {
       log(LogLevel::Info, std::string("CUDA back end on ") + properties.name + " (" +

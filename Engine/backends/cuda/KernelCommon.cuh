@@ -1,5 +1,6 @@
 #pragma once
-// Device helpers shared by the kernels: launch shapes and block-wide sums into device counters.
+// Device helpers shared by the kernels: launch shapes, the halt flag and block-wide sums into
+// device counters.
 #include "CudaCheck.h"
 #include "Launchers.cuh"
 
@@ -29,6 +30,13 @@ namespace disc
     {
       const size_t blocks = (count + kThreads - 1) / kThreads;
       return static_cast<unsigned>(blocks < 4096 ? (blocks > 0 ? blocks : 1) : 4096);
+    }
+
+    // The batch's halt flag (see Launchers.cuh): uniform across the grid, so a kernel that
+    // returns on it returns in every block before any barrier.
+    __device__ inline bool Halted(const int* halt)
+    {
+      return halt != nullptr && *halt != 0;
     }
 
     inline int3 ToInt3(const std::array<int, 3>& v)

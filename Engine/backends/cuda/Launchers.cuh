@@ -24,20 +24,76 @@ namespace disc
       }
     };
 
+    // The three components of a field read from one set of buffers and written to another
+    // (the back end's two slot sets; in and out may be the same where a kernel allows it).
+    struct FieldPair
+    {
+      const float* in[3];
+      float* out[3];
+    };
+
     // Fill states (uint16 per voxel): outside the valid mask, known from the start, still
-    // unknown, or `kFilledBase + p`: filled by pass p (p >= 1). In pass p a neighbour counts
+    // unknown, or `kFillKnown + p`: filled by pass p (p >= 1). In pass p a neighbour counts
     // as known when 1 <= state <= p, so a pass never sees what it fills itself (Jacobi).
     constexpr uint16_t kFillOutside = 0;
     constexpr uint16_t kFillKnown = 1;
     constexpr uint16_t kFillUnknown = 0xFFFF;
     constexpr int kMaxFillPasses = 0xFFFF - 2;
 
-    // Device counters of one intensity correction, indexed by pass (0 = after the mask).
-    struct FillCounters
+    struct FillPassCount
     {
-      unsigned long long* unknown;  // [kMaxFillPasses + 1] voxels still unknown after pass p
-      unsigned long long* filled;   // [kMaxFillPasses + 1] voxels pass p filled
+      unsigned long long unknown;  // voxels still unknown after the pass
+      unsigned long long filled;   // voxels the pass filled
     };
+
+    // The fill's counters on the device, zeroed before each intensity correction. Pass p
+    // counts into pass[p % 3] (pass 0 is the mask), reads pass[(p - 1) % 3] to decide whether
+    // to run, and clears pass[(p + 1) % 3] for the next one.
+    struct FillProgress
+    {
+      FillPassCount pass[3];
+      unsigned long long masked;    // voxels the mask rejected
+      unsigned long long unfilled;  // voxels no pass reached (a = 1, b = 0 stay)
+      int passes;                   // passes run
+    };
+
+    // The cooperative launch of the fill, sized once per back end and fill radius: as many
+    // blocks as are resident together, and the shared tile of S, a, b when it fits.
+    struct FillLaunch
+    {
+      int3 radius;
+      int blocks = 0;
+      size_t sharedBytes = 0;  // 0: neighbours read from global memory (large radii)
+    };
+
+    // One iteration's sums, as the device records them for the host.
+    struct IterationSums
+    {
+      double sumUpdate;
+      double sumField;
+      double sumA;
+      double sumB;
+      double masked;
+      double unfilled;
+      int fillPasses;
+    };
+
+    // Indices into the back end's device sums.
+    enum SumIndex
+    {
+      Sum_Update,
+      Sum_Field,
+      Sum_A,
+      Sum_B,
+      Sum_Valid,
+      Sum_MeanFixed,
+      Sum_MeanMoving,
+      Sum_MeanCount,
+      Sum_Count
+    };
+
+    // Every kernel of the iteration takes `halt` (a device flag, may be null) and does nothing
+    // while it is set: a batch of queued iterations then ends where the stopping rule fired.
 
     // Reductions.cu -----------------------------------------------------------------------
     // sums[0] += sum of fixed, sums[1] += sum of moving, sums[2] += count, over valid voxels.
@@ -63,44 +119,56 @@ namespace disc
                           cudaStream_t stream);
     void LaunchCountValid(const uint8_t* valid, size_t count, double* validCount,
                           cudaStream_t stream);
-    void LaunchUpsampleField(const float* const coarse[3], Extent coarseExtent,
-                             int coarseShrink, float* const fine[3], Extent fineExtent,
-                             int fineShrink, cudaStream_t stream);
+    // field.in on the coarse extent, field.out on the fine one.
+    void LaunchUpsampleField(FieldPair field, Extent coarseExtent, int coarseShrink,
+                             Extent fineExtent, int fineShrink, cudaStream_t stream);
 
     // Warp.cu ----------------------------------------------------------------------------
     void LaunchWarp(const float* moving, const float* const field[3], Extent extent,
-                    std::array<float, 3> inverseSpacing, float* warped, cudaStream_t stream);
+                    std::array<float, 3> inverseSpacing, float* warped, const int* halt,
+                    cudaStream_t stream);
 
     // IntensityCorrection.cu -------------------------------------------------------------
     // Eqs. 3-7: patch moments of W and S over valid voxels, a, b and the mask; masked voxels
-    // get a = 1, b = 0 and state unknown; counters.unknown[0] counts them.
+    // get a = 1, b = 0 and state unknown; progress->pass[0].unknown counts them.
     void LaunchCoefficients(const float* fixed, const float* warped, const uint8_t* valid,
                             Extent extent, std::array<int, 3> patchRadius, float hu0,
                             float aMin, float aMax, float* a, float* b, uint16_t* state,
-                            FillCounters counters, cudaStream_t stream);
-    // Eqs. 8-10: passes first .. first + count - 1 of the Jacobi fill. A pass runs only while
-    // the previous one left unknown voxels and filled some (read from the counters).
-    void LaunchFillPasses(const float* fixed, Extent extent, std::array<int, 3> fillRadius,
-                          float invH2, float* a, float* b, uint16_t* state,
-                          FillCounters counters, int first, int count, cudaStream_t stream);
+                            FillProgress* progress, const int* halt, cudaStream_t stream);
+    // Eqs. 8-10: every Jacobi pass of the fill in one cooperative launch, passes separated by
+    // grid-wide barriers, until no voxel is unknown or a pass fills none; then records
+    // masked, unfilled and passes in `progress`.
+    FillLaunch PrepareFill(std::array<int, 3> fillRadius);
+    void LaunchFill(const FillLaunch& launch, const float* fixed, Extent extent, float invH2,
+                    float* a, float* b, uint16_t* state, FillProgress* progress,
+                    const int* halt, cudaStream_t stream);
     // S' = a S + b on valid voxels (S elsewhere); sums[0] += sum a, sums[1] += sum b (valid).
     void LaunchApplyCorrection(const float* fixed, const float* a, const float* b,
                                const uint8_t* valid, size_t count, float* corrected,
-                               double* sums, cudaStream_t stream);
+                               double* sums, const int* halt, cudaStream_t stream);
 
     // DemonsForce.cu ---------------------------------------------------------------------
-    // Eq. 1 on valid voxels (no force where |W - S| < minDifference), u += du;
-    // sums[0] += sum |du|, sums[1] += sum |u| (before).
+    // Eq. 1 on valid voxels (no force where |W - S| < minDifference): out = in + du, out = in
+    // elsewhere; sums[0] += sum |du|, sums[1] += sum |in| (valid voxels).
     void LaunchDemonsUpdate(const float* fixed, const float* warped, const uint8_t* valid,
                             Extent extent, std::array<float, 3> spacing, float invK,
-                            int forceType, float minDifference, float* const field[3],
-                            double* sums, cudaStream_t stream);
+                            int forceType, float minDifference, FieldPair field, double* sums,
+                            const int* halt, cudaStream_t stream);
 
     // Smoothing.cu -----------------------------------------------------------------------
     constexpr int kMaxGaussianTaps = 63;
-    // out(x) = sum_t w[t] in(clamp(x + t - r)) along `axis`, r = taps / 2, `weights` on the
-    // device.
-    void LaunchConvolve(const float* in, float* out, Extent extent, int axis,
-                        const float* weights, int taps, cudaStream_t stream);
+    // out(x) = sum_t w[t] in(clamp(x + t - r)) along `axis` for the three components,
+    // r = taps / 2, `weights` on the device; in and out must differ.
+    void LaunchConvolve(FieldPair field, Extent extent, int axis, const float* weights,
+                        int taps, const int* halt, cudaStream_t stream);
+
+    // IterationRecord.cu -----------------------------------------------------------------
+    // Ends an iteration of a batch: records the sums and the fill's counters in
+    // records[index], index = *ran, increments *ran, stores l in history[window + index]
+    // (history[0 .. window) holds the level's l before the batch, NaN where missing) and sets
+    // *halt when the stopping rule fires.
+    void LaunchFinishIteration(const double* sums, const FillProgress* fill, int window,
+                               double epsilon, double* history, IterationSums* records,
+                               int* ran, int* halt, cudaStream_t stream);
   }
 }

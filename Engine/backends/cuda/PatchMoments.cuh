@@ -19,6 +19,17 @@ namespace disc
       double sumS2 = 0;
     };
 
+    __device__ inline PatchSums Sum(const PatchSums& x, const PatchSums& y)
+    {
+      PatchSums s;
+      s.n = x.n + y.n;
+      s.sumM = x.sumM + y.sumM;
+      s.sumM2 = x.sumM2 + y.sumM2;
+      s.sumS = x.sumS + y.sumS;
+      s.sumS2 = x.sumS2 + y.sumS2;
+      return s;
+    }
+
     template <int Rx, int Ry, int Rz>
     __device__ inline PatchSums PatchSumsAt(const float* __restrict__ fixed,
                                             const float* __restrict__ moving,

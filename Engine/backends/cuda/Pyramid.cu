@@ -65,13 +65,7 @@ namespace disc
         BlockAtomicAdd(n, validCount, scratch);
       }
 
-      struct FieldPointers
-      {
-        const float* in[3];
-        float* out[3];
-      };
-
-      __global__ void UpsampleFieldKernel(FieldPointers field, Extent coarse, int coarseShrink,
+      __global__ void UpsampleFieldKernel(FieldPair field, Extent coarse, int coarseShrink,
                                           Extent fine, int fineShrink)
       {
         const int i = blockIdx.x * blockDim.x + threadIdx.x;
@@ -110,11 +104,9 @@ namespace disc
       CheckLaunch("CountValidKernel");
     }
 
-    void LaunchUpsampleField(const float* const coarse[3], Extent coarseExtent,
-                             int coarseShrink, float* const fine[3], Extent fineExtent,
-                             int fineShrink, cudaStream_t stream)
+    void LaunchUpsampleField(FieldPair field, Extent coarseExtent, int coarseShrink,
+                             Extent fineExtent, int fineShrink, cudaStream_t stream)
     {
-      FieldPointers field{{coarse[0], coarse[1], coarse[2]}, {fine[0], fine[1], fine[2]}};
       UpsampleFieldKernel<<<VolumeGrid(fineExtent), VolumeBlock(), 0, stream>>>(
         field, coarseExtent, coarseShrink, fineExtent, fineShrink);
       CheckLaunch("UpsampleFieldKernel");

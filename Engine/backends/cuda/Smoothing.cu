@@ -1,6 +1,7 @@
-// The separable Gaussian of the field, one axis per launch, clamped borders, the weights of
-// GaussianKernel.h in a small device buffer of the back end (every thread of a warp reads the
-// same tap, served from L1; per back end, so concurrent registrations cannot mix weights).
+// The separable Gaussian of the field, one axis per launch for all three components, clamped
+// borders, the weights of GaussianKernel.h in a small device buffer of the back end (every
+// thread of a warp reads the same tap, served from L1; per back end, so concurrent
+// registrations cannot mix weights).
 #include "KernelCommon.cuh"
 
 namespace disc
@@ -9,17 +10,19 @@ namespace disc
   {
     namespace
     {
-      // Each thread writes `Outputs` consecutive voxels along the axis from one window of
-      // taps + Outputs - 1 samples; every output still sums its taps in the CPU's order.
+      // Each thread writes `Outputs` consecutive voxels along the axis of every component from
+      // one window of taps + Outputs - 1 samples; every output still sums its taps in the
+      // CPU's order. The three components' loads are independent and in flight together.
       template <int Axis, int Outputs>
-      __global__ void ConvolveKernel(const float* __restrict__ in, float* __restrict__ out,
-                                     Extent e, const float* __restrict__ weights, int taps)
+      __global__ void ConvolveKernel(FieldPair field, Extent e,
+                                     const float* __restrict__ weights, int taps,
+                                     const int* halt)
       {
         int position[3] = {static_cast<int>(blockIdx.x * blockDim.x + threadIdx.x),
                            static_cast<int>(blockIdx.y * blockDim.y + threadIdx.y),
                            static_cast<int>(blockIdx.z * blockDim.z + threadIdx.z)};
         position[Axis] *= Outputs;
-        if (position[0] >= e.nx || position[1] >= e.ny || position[2] >= e.nz)
+        if (position[0] >= e.nx || position[1] >= e.ny || position[2] >= e.nz || Halted(halt))
         {
           return;
         }
@@ -30,23 +33,38 @@ namespace disc
                                                          : static_cast<size_t>(e.nx) * e.ny);
         const size_t v =
           (static_cast<size_t>(position[2]) * e.ny + position[1]) * e.nx + position[0];
-        const float* line = in + v - first * stride;
-        float sum[Outputs];
+        const size_t lineStart = v - first * stride;
+        float sum[3][Outputs];
 #pragma unroll
-        for (int o = 0; o < Outputs; o++)
+        for (int c = 0; c < 3; c++)
         {
-          sum[o] = 0;
+#pragma unroll
+          for (int o = 0; o < Outputs; o++)
+          {
+            sum[c][o] = 0;
+          }
         }
         for (int t = 0; t < taps + Outputs - 1; t++)
         {
-          const float value = line[min(max(first - r + t, 0), length - 1) * stride];
+          const size_t sample = lineStart + min(max(first - r + t, 0), length - 1) * stride;
+          float value[3];
+#pragma unroll
+          for (int c = 0; c < 3; c++)
+          {
+            value[c] = __ldg(field.in[c] + sample);
+          }
 #pragma unroll
           for (int o = 0; o < Outputs; o++)
           {
             const int tap = t - o;
             if (tap >= 0 && tap < taps)
             {
-              sum[o] += weights[tap] * value;
+              const float w = weights[tap];
+#pragma unroll
+              for (int c = 0; c < 3; c++)
+              {
+                sum[c][o] += w * value[c];
+              }
             }
           }
         }
@@ -55,38 +73,42 @@ namespace disc
         {
           if (first + o < length)
           {
-            out[v + o * stride] = sum[o];
+#pragma unroll
+            for (int c = 0; c < 3; c++)
+            {
+              field.out[c][v + o * stride] = sum[c][o];
+            }
           }
         }
       }
 
       template <int Axis, int Outputs>
-      void Convolve(const float* in, float* out, const Extent& e, const float* weights, int taps,
-                    cudaStream_t stream)
+      void Convolve(FieldPair field, const Extent& e, const float* weights, int taps,
+                    const int* halt, cudaStream_t stream)
       {
         Extent threads = e;
         int* along = Axis == 0 ? &threads.nx : (Axis == 1 ? &threads.ny : &threads.nz);
         *along = (*along + Outputs - 1) / Outputs;
         ConvolveKernel<Axis, Outputs>
-          <<<VolumeGrid(threads), VolumeBlock(), 0, stream>>>(in, out, e, weights, taps);
+          <<<VolumeGrid(threads), VolumeBlock(), 0, stream>>>(field, e, weights, taps, halt);
       }
     }
 
-    void LaunchConvolve(const float* in, float* out, Extent extent, int axis,
-                        const float* weights, int taps, cudaStream_t stream)
+    void LaunchConvolve(FieldPair field, Extent extent, int axis, const float* weights,
+                        int taps, const int* halt, cudaStream_t stream)
     {
       // Along x a warp already reads one contiguous row; along y and z a thread takes four
       // outputs, so each sample is loaded once per four instead of once per output.
       switch (axis)
       {
         case 0:
-          Convolve<0, 1>(in, out, extent, weights, taps, stream);
+          Convolve<0, 1>(field, extent, weights, taps, halt, stream);
           break;
         case 1:
-          Convolve<1, 4>(in, out, extent, weights, taps, stream);
+          Convolve<1, 4>(field, extent, weights, taps, halt, stream);
           break;
         default:
-          Convolve<2, 4>(in, out, extent, weights, taps, stream);
+          Convolve<2, 4>(field, extent, weights, taps, halt, stream);
           break;
       }
       CheckLaunch("ConvolveKernel");

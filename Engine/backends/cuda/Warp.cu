@@ -15,12 +15,13 @@ namespace disc
       };
 
       __global__ void WarpKernel(const float* __restrict__ moving, FieldIn u, Extent e,
-                                 float3 inverseSpacing, float* __restrict__ warped)
+                                 float3 inverseSpacing, float* __restrict__ warped,
+                                 const int* halt)
       {
         const int i = blockIdx.x * blockDim.x + threadIdx.x;
         const int j = blockIdx.y * blockDim.y + threadIdx.y;
         const int k = blockIdx.z * blockDim.z + threadIdx.z;
-        if (i >= e.nx || j >= e.ny || k >= e.nz)
+        if (i >= e.nx || j >= e.ny || k >= e.nz || Halted(halt))
         {
           return;
         }
@@ -32,12 +33,13 @@ namespace disc
     }
 
     void LaunchWarp(const float* moving, const float* const field[3], Extent extent,
-                    std::array<float, 3> inverseSpacing, float* warped, cudaStream_t stream)
+                    std::array<float, 3> inverseSpacing, float* warped, const int* halt,
+                    cudaStream_t stream)
     {
       const FieldIn u{{field[0], field[1], field[2]}};
       WarpKernel<<<VolumeGrid(extent), VolumeBlock(), 0, stream>>>(
         moving, u, extent, make_float3(inverseSpacing[0], inverseSpacing[1], inverseSpacing[2]),
-        warped);
+        warped, halt);
       CheckLaunch("WarpKernel");
     }
   }
