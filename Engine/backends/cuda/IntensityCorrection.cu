@@ -467,9 +467,13 @@ namespace disc
       const void* kernel = tiled ? reinterpret_cast<const void*>(&FillKernel<true>)
                                  : reinterpret_cast<const void*>(&FillKernel<false>);
       launch.sharedBytes = tiled ? tileBytes : 0;
-      CheckCuda(cudaFuncSetAttribute(kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                     static_cast<int>(launch.sharedBytes)),
-                "cudaFuncSetAttribute");
+      if (tiled)
+      {
+        // The device's whole allowance, so that back ends with other radii can share the kernel.
+        CheckCuda(cudaFuncSetAttribute(kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
+                                       sharedLimit),
+                  "cudaFuncSetAttribute");
+      }
       int perProcessor = 0;
       CheckCuda(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perProcessor, kernel, kFillThreads,
                                                               launch.sharedBytes),
