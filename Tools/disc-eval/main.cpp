@@ -4,6 +4,7 @@
 #include "Evaluation.h"
 #include "Exception.h"
 #include "ItkImageIo.h"
+#include "NumberOption.h"
 #include "ScoresJson.h"
 #include "ScoresTable.h"
 
@@ -68,7 +69,7 @@ namespace
       }
       else if (arg == "--threads")
       {
-        a.threads = std::stoi(value);
+        a.threads = disc::cli::ParseInt(arg, value);
       }
       else
       {

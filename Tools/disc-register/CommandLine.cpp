@@ -1,8 +1,8 @@
 #include "CommandLine.h"
 
 #include "Exception.h"
+#include "NumberOption.h"
 
-#include <cmath>
 #include <functional>
 #include <sstream>
 #include <vector>
@@ -11,38 +11,12 @@ namespace disc
 {
   namespace
   {
+    using cli::ParseDouble;
+    using cli::ParseInt;
+
     [[noreturn]] void Fail(const std::string& message)
     {
       throw Exception(ErrorKind::BadParameter, message);
-    }
-
-    double ToDouble(const std::string& option, const std::string& text)
-    {
-      size_t used = 0;
-      double value = NAN;
-      try
-      {
-        value = std::stod(text, &used);
-      }
-      catch (const std::exception&)
-      {
-        used = 0;
-      }
-      if (used == 0 || used != text.size() || !std::isfinite(value))
-      {
-        Fail(option + " expects a number, not \"" + text + "\"");
-      }
-      return value;
-    }
-
-    int ToInt(const std::string& option, const std::string& text)
-    {
-      const double value = ToDouble(option, text);
-      if (value != std::floor(value) || std::abs(value) > 1e9)
-      {
-        Fail(option + " expects an integer, not \"" + text + "\"");
-      }
-      return static_cast<int>(value);
     }
 
     // "r" for all three axes or "rx,ry,rz".
@@ -56,14 +30,14 @@ namespace disc
       }
       if (parts.size() == 1)
       {
-        const int r = ToInt(option, parts[0]);
+        const int r = ParseInt(option, parts[0]);
         return {{r, r, r}};
       }
       if (parts.size() != 3)
       {
         Fail(option + " expects r or rx,ry,rz, not \"" + text + "\"");
       }
-      return {{ToInt(option, parts[0]), ToInt(option, parts[1]), ToInt(option, parts[2])}};
+      return {{ParseInt(option, parts[0]), ParseInt(option, parts[1]), ParseInt(option, parts[2])}};
     }
 
     struct Option
@@ -101,17 +75,17 @@ namespace disc
          [](C& c, S, S v) { c.params.force = ParseForceType(v); }},
         {"--device", "auto|cpu|cuda", "back end (default auto: CUDA when usable)",
          [](C& c, S, S v) { c.params.device = ParseDeviceChoice(v); }},
-        {"--levels", "N", "pyramid levels (default 2)", [](C& c, S o, S v) { c.params.levels = ToInt(o, v); }},
+        {"--levels", "N", "pyramid levels (default 2)", [](C& c, S o, S v) { c.params.levels = ParseInt(o, v); }},
         {"--max-iterations", "N", "maximum iterations per level (default 300)",
-         [](C& c, S o, S v) { c.params.maxIterationsPerLevel = ToInt(o, v); }},
+         [](C& c, S o, S v) { c.params.maxIterationsPerLevel = ParseInt(o, v); }},
         {"--stop-epsilon", "E", "stop when l(k-window) - l(k) <= E (default 1e-4)",
-         [](C& c, S o, S v) { c.params.stopEpsilon = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.stopEpsilon = ParseDouble(o, v); }},
         {"--stop-window", "N", "window of the stopping rule (default 10)",
-         [](C& c, S o, S v) { c.params.stopWindow = ToInt(o, v); }},
+         [](C& c, S o, S v) { c.params.stopWindow = ParseInt(o, v); }},
         {"--sigma", "S", "Gaussian field smoothing, voxels (default 3)",
-         [](C& c, S o, S v) { c.params.smoothingSigma = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.smoothingSigma = ParseDouble(o, v); }},
         {"--diff-threshold", "HU", "no demons force where |Im - Is| is below this (default 1)",
-         [](C& c, S o, S v) { c.params.intensityDifferenceThreshold = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.intensityDifferenceThreshold = ParseDouble(o, v); }},
         {"--no-global-shift", nullptr, "skip the global mean HU shift of the CBCT",
          [](C& c, S, S) { c.params.globalShift = false; }},
         {"--patch-radius", "R|RX,RY,RZ", "half-size of the a,b patch (default 1: 3x3x3)",
@@ -119,31 +93,31 @@ namespace disc
         {"--fill-radius", "R|RX,RY,RZ", "half-size of the fill neighbourhood (default 3,3,1: 7x7x3)",
          [](C& c, S o, S v) { c.params.fillRadius = ToTriplet(o, v); }},
         {"--fill-h", "H", "h of the fill weights, HU (default 100)",
-         [](C& c, S o, S v) { c.params.fillH = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.fillH = ParseDouble(o, v); }},
         {"--hu0", "HU", "mask threshold |Im - Is| (default max(2 dHU, hu0-floor))",
-         [](C& c, S o, S v) { c.params.hu0 = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.hu0 = ParseDouble(o, v); }},
         {"--hu0-floor", "HU", "lowest derived HU0 (default 50)",
-         [](C& c, S o, S v) { c.params.hu0Floor = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.hu0Floor = ParseDouble(o, v); }},
         {"--a-min", "A", "lowest accepted a (default a-min-factor x median a)",
-         [](C& c, S o, S v) { c.params.aMin = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.aMin = ParseDouble(o, v); }},
         {"--a-max", "A", "highest accepted a (default a-max-factor x median a)",
-         [](C& c, S o, S v) { c.params.aMax = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.aMax = ParseDouble(o, v); }},
         {"--a-min-factor", "F", "a_min / median(a) (default 0.5)",
-         [](C& c, S o, S v) { c.params.aMinFactor = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.aMinFactor = ParseDouble(o, v); }},
         {"--a-max-factor", "F", "a_max / median(a) (default 1.5)",
-         [](C& c, S o, S v) { c.params.aMaxFactor = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.aMaxFactor = ParseDouble(o, v); }},
         {"--cbct-padding", "V", "CBCT value outside its field of view (default: its minimum)",
-         [](C& c, S o, S v) { c.params.cbctPaddingValue = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.cbctPaddingValue = ParseDouble(o, v); }},
         {"--no-rigid", nullptr, "skip the rigid pre-alignment (images already aligned)",
          [](C& c, S, S) { c.params.rigid.enabled = false; }},
         {"--rigid-levels", "N", "rigid resolution levels (default 3)",
-         [](C& c, S o, S v) { c.params.rigid.levels = ToInt(o, v); }},
+         [](C& c, S o, S v) { c.params.rigid.levels = ParseInt(o, v); }},
         {"--rigid-iterations", "N", "rigid iterations per level (default 200)",
-         [](C& c, S o, S v) { c.params.rigid.iterationsPerLevel = ToInt(o, v); }},
+         [](C& c, S o, S v) { c.params.rigid.iterationsPerLevel = ParseInt(o, v); }},
         {"--rigid-sampling", "F", "share of voxels sampled by the metric (default 0.05)",
-         [](C& c, S o, S v) { c.params.rigid.samplingFraction = ToDouble(o, v); }},
+         [](C& c, S o, S v) { c.params.rigid.samplingFraction = ParseDouble(o, v); }},
         {"--rigid-bins", "N", "Mattes MI histogram bins (default 50)",
-         [](C& c, S o, S v) { c.params.rigid.histogramBins = ToInt(o, v); }},
+         [](C& c, S o, S v) { c.params.rigid.histogramBins = ParseInt(o, v); }},
         {"--help", nullptr, "this text", [](C& c, S, S) { c.help = true; }},
       };
       return options;

@@ -1,6 +1,7 @@
 #include "ReportOptions.h"
 
 #include "Exception.h"
+#include "NumberOption.h"
 
 #include <sstream>
 
@@ -23,23 +24,6 @@ namespace disc
     [[noreturn]] void Bad(const std::string& message)
     {
       throw Exception(ErrorKind::BadParameter, message);
-    }
-
-    double Number(const std::string& name, const std::string& text)
-    {
-      try
-      {
-        size_t used = 0;
-        double v = std::stod(text, &used);
-        if (used == text.size())
-        {
-          return v;
-        }
-      }
-      catch (const std::exception&)
-      {
-      }
-      Bad(name + ": not a number: '" + text + "'");
     }
   }
 
@@ -82,12 +66,7 @@ namespace disc
         std::string part;
         while (std::getline(in, part, ','))
         {
-          double s = Number(a, part);
-          if (s < 0 || s != static_cast<uint64_t>(s))
-          {
-            Bad("--seeds: non-negative integers separated by commas, got '" + v + "'");
-          }
-          o.seeds.push_back(static_cast<uint64_t>(s));
+          o.seeds.push_back(static_cast<uint64_t>(cli::ParseInt(a, part, 0)));
         }
       }
       else if (a == "--size")
@@ -108,7 +87,7 @@ namespace disc
       }
       else if (a == "--spr")
       {
-        spr = Number(a, v);
+        spr = cli::ParseDouble(a, v);
         if (spr < 0)
         {
           Bad("--spr: must be >= 0");
@@ -124,7 +103,7 @@ namespace disc
       }
       else if (a == "--real-shrink")
       {
-        o.realShrink = static_cast<int>(Number(a, v));
+        o.realShrink = cli::ParseInt(a, v);
         if (o.realShrink < 1 || o.realShrink > 4)
         {
           Bad("--real-shrink: 1 to 4");
@@ -132,7 +111,7 @@ namespace disc
       }
       else if (a == "--threads")
       {
-        o.threads = static_cast<int>(Number(a, v));
+        o.threads = cli::ParseInt(a, v);
       }
       else
       {

@@ -1,6 +1,7 @@
 #include "SimulateCommandLine.h"
 
 #include "Exception.h"
+#include "NumberOption.h"
 
 #include <sstream>
 
@@ -8,39 +9,15 @@ namespace disc
 {
   namespace
   {
+    using cli::ParseDouble;
+    using cli::ParseInt;
+
     [[noreturn]] void Bad(const std::string& message)
     {
       throw Exception(ErrorKind::BadParameter, message);
     }
 
-    double Number(const std::string& name, const std::string& text)
-    {
-      try
-      {
-        size_t used = 0;
-        double value = std::stod(text, &used);
-        if (used == text.size())
-        {
-          return value;
-        }
-      }
-      catch (const std::exception&)
-      {
-      }
-      Bad("--" + name + ": not a number: '" + text + "'");
-    }
-
-    int Integer(const std::string& name, const std::string& text, int minimum)
-    {
-      double value = Number(name, text);
-      if (value != static_cast<int>(value) || value < minimum)
-      {
-        Bad("--" + name + ": needs an integer >= " + std::to_string(minimum) + ", got '" + text + "'");
-      }
-      return static_cast<int>(value);
-    }
-
-    Vec3 Triple(const std::string& name, const std::string& text)
+    Vec3 Triple(const std::string& option, const std::string& text)
     {
       Vec3 v{};
       std::stringstream in(text);
@@ -50,13 +27,13 @@ namespace disc
       {
         if (n == 3)
         {
-          Bad("--" + name + ": needs three comma-separated numbers, got '" + text + "'");
+          Bad(option + ": needs three comma-separated numbers, got '" + text + "'");
         }
-        v[n++] = Number(name, part);
+        v[n++] = ParseDouble(option, part);
       }
       if (n != 3)
       {
-        Bad("--" + name + ": needs three comma-separated numbers, got '" + text + "'");
+        Bad(option + ": needs three comma-separated numbers, got '" + text + "'");
       }
       return v;
     }
@@ -154,6 +131,7 @@ namespace disc
       {
         continue;
       }
+      const std::string option = "--" + name;
       if (name == "out")
       {
         line.out = value;
@@ -164,7 +142,7 @@ namespace disc
       }
       else if (name == "seed")
       {
-        o.seed = static_cast<uint64_t>(Integer(name, value, 0));
+        o.seed = static_cast<uint64_t>(ParseInt(option, value, 0));
       }
       else if (name == "model")
       {
@@ -176,7 +154,7 @@ namespace disc
       }
       else if (name == "spr")
       {
-        o.physics.scatterToPrimary = Number(name, value);
+        o.physics.scatterToPrimary = ParseDouble(option, value);
         if (o.physics.scatterToPrimary < 0)
         {
           Bad("--spr: must be >= 0");
@@ -184,7 +162,7 @@ namespace disc
       }
       else if (name == "photons")
       {
-        o.physics.photonsPerPixel = Number(name, value);
+        o.physics.photonsPerPixel = ParseDouble(option, value);
         if (!(o.physics.photonsPerPixel >= 1))
         {
           Bad("--photons: must be >= 1");
@@ -192,7 +170,7 @@ namespace disc
       }
       else if (name == "views")
       {
-        o.physics.geometry.views = Integer(name, value, 8);
+        o.physics.geometry.views = ParseInt(option, value, 8);
       }
       else if (name == "fan")
       {
@@ -204,15 +182,15 @@ namespace disc
       }
       else if (name == "arc")
       {
-        o.physics.geometry.arcDegrees = Number(name, value);
+        o.physics.geometry.arcDegrees = ParseDouble(option, value);
       }
       else if (name == "deformation")
       {
-        o.deformation.randomAmplitudeMm = Number(name, value);
+        o.deformation.randomAmplitudeMm = ParseDouble(option, value);
       }
       else if (name == "tumour-shrink")
       {
-        o.deformation.tumourShrink = Number(name, value);
+        o.deformation.tumourShrink = ParseDouble(option, value);
         if (o.deformation.tumourShrink < 0 || o.deformation.tumourShrink >= 0.9)
         {
           Bad("--tumour-shrink: must be in [0, 0.9)");
@@ -220,23 +198,23 @@ namespace disc
       }
       else if (name == "flexion")
       {
-        o.deformation.flexionDegrees = Number(name, value);
+        o.deformation.flexionDegrees = ParseDouble(option, value);
       }
       else if (name == "rigid")
       {
-        o.rigidTranslationMm = Triple(name, value);
+        o.rigidTranslationMm = Triple(option, value);
       }
       else if (name == "rotation")
       {
-        o.rigidRotationDegrees = Triple(name, value);
+        o.rigidRotationDegrees = Triple(option, value);
       }
       else if (name == "threads")
       {
-        o.threads = Integer(name, value, 0);
+        o.threads = ParseInt(option, value, 0);
       }
       else
       {
-        Bad("unknown option --" + name + " (see --help)");
+        Bad("unknown option " + option + " (see --help)");
       }
     }
     if (!line.help && line.out.empty())
