@@ -7,6 +7,7 @@
 #include "KernelBandwidth.h"
 
 #include "Exception.h"
+#include "NumberOption.h"
 #include "Pyramid.h"
 #include "backends/cuda/CudaBackend.h"
 
@@ -73,15 +74,15 @@ namespace
       }
       else if (arg == "--repeat")
       {
-        o.repeat = std::max(1, std::atoi(value().c_str()));
+        o.repeat = cli::ParseInt(arg, value(), 1);
       }
       else if (arg == "--cpu-max-voxels")
       {
-        o.cpuMaxVoxels = std::strtoull(value().c_str(), nullptr, 10);
+        o.cpuMaxVoxels = static_cast<size_t>(cli::ParseInt(arg, value(), 0));
       }
       else if (arg == "--threads")
       {
-        o.threads = std::atoi(value().c_str());
+        o.threads = cli::ParseInt(arg, value(), 0);
       }
       else if (arg == "--no-cuda")
       {
@@ -92,7 +93,7 @@ namespace
         std::stringstream list(value());
         for (std::string item; std::getline(list, item, ',');)
         {
-          o.itkIterations.push_back(std::atoi(item.c_str()));
+          o.itkIterations.push_back(cli::ParseInt(arg, item, 1));
         }
       }
       else if (arg == "--json")
