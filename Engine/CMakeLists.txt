@@ -7,6 +7,7 @@ add_library(disc_core STATIC
   FieldOfView.cpp
   StoppingRule.cpp
   Registration.cpp
+  CpuFallback.cpp
   backends/BackendFactory.cpp
   backends/IBackend.cpp
   backends/cpu/CpuBackend.cpp

@@ -1,5 +1,6 @@
 #include "CtCbctPipeline.h"
 
+#include "CpuFallback.h"
 #include "Exception.h"
 #include "FieldOfView.h"
 #include "ImageStatistics.h"
@@ -194,12 +195,14 @@ namespace disc
     const double dirStart = rigidShare + kResampleShare;
     Report("deformable", dirStart, params_.levels - 1, 0);
     auto backend = CreateBackend(params_.device, log_);
-    DeformableRegistration registration(params_, *backend);
-    registration.SetLogSink(log_);
-    registration.SetCancelFlag(cancel_);
-    registration.SetProgressCallback([&](const ProgressInfo& info) {
-      Report("deformable", dirStart + (1.0 - dirStart) * info.fraction, info.level, info.iteration);
-    });
+    const RegistrationSetup setup = [&](DeformableRegistration& registration) {
+      registration.SetLogSink(log_);
+      registration.SetCancelFlag(cancel_);
+      registration.SetProgressCallback([&](const ProgressInfo& info) {
+        Report("deformable", dirStart + (1.0 - dirStart) * info.fraction, info.level,
+               info.iteration);
+      });
+    };
     // The deformable stage runs on the bounding box of the valid voxels only (a CBCT's field of
     // view may fill a small part of its grid); outside it there is no force and no correction.
     const IndexBox box = Grown(BoundingBox(result.valid), kDeformableMargin, cbct.geometry);
@@ -210,7 +213,8 @@ namespace disc
     inputs.fixed = &boxFixed;
     inputs.moving = &boxMoving;
     inputs.valid = &boxValid;
-    result.registration = ToFullGrid(registration.Run(inputs), box, cbct, moving);
+    result.registration = ToFullGrid(
+      RegisterWithCpuFallback(params_, *backend, inputs, log_, setup), box, cbct, moving);
 
     const float outside = *std::min_element(ct.voxels.begin(), ct.voxels.end());
     result.deformedCt = ResampleThroughField(ct, result.CompositeField(), outside);

@@ -6,6 +6,7 @@ add_executable(disc-engine-tests
   StoppingRuleTests.cpp
   FieldOfViewTests.cpp
   RegistrationTests.cpp
+  CpuFallbackTests.cpp
   SyntheticPair.cpp
 )
 target_include_directories(disc-engine-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
