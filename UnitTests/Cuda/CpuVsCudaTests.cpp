@@ -374,6 +374,31 @@ namespace disc
     EXPECT_LT(field.max, 1e-5);  // only the atomic sums' order may differ
   }
 
+  // Without smoothing an iteration swaps the CUDA field's slot sets an odd number of times, so
+  // the iterations a batch skips after the rule fired must not leave the stale set current.
+  // An epsilon that always holds makes the rule fire at the first full window: windows 3 to 6
+  // end the batches after odd and even numbers of skipped iterations.
+  TEST_F(CpuVsCuda, AStopInsideABatchKeepsTheLastFieldWithoutSmoothing)
+  {
+    const test::CudaTestPair pair = test::MakeCudaTestPair(kSize, kSpacing, false);
+    for (int window = 3; window <= 6; window++)
+    {
+      SCOPED_TRACE(window);
+      RegistrationParams params;
+      params.mode = Mode::Demons;
+      params.smoothingSigma = 0;
+      params.maxIterationsPerLevel = 12;
+      params.stopWindow = window;
+      params.stopEpsilon = 1e9;
+      const Runs runs = RegisterOnBoth(*cpu_, *cuda_, params, pair);
+      EXPECT_EQ(runs.cpu.iterationsPerLevel, runs.cuda.iterationsPerLevel);
+      EXPECT_LT(runs.cuda.iterationsPerLevel[0], params.maxIterationsPerLevel);  // it did stop
+      const Difference field = CompareFields(runs.cpu.field, runs.cuda.field);
+      Report("field (mm)", field);
+      EXPECT_LT(field.max, 0.01);  // a stale field would be a whole update step off
+    }
+  }
+
   TEST_F(CpuVsCuda, StoppingRuleEndsTheLevelsAtTheSameIteration)
   {
     const test::CudaTestPair pair = test::MakeCudaTestPair(kSize, kSpacing, true);

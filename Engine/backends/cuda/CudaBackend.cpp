@@ -225,6 +225,7 @@ namespace disc
     CheckCuda(cudaMemsetAsync(sums_.Get(), 0, (cuda::Sum_Valid + 1) * sizeof(double), s),
               "cudaMemsetAsync");
     fill_.Zero(1, s);
+    halt_.Zero(1, s);
     graph_.Reset();
     if (shrink == 1)
     {
@@ -278,8 +279,7 @@ namespace disc
   {
     RequireLevel("WarpMoving");
     cudaStream_t s = stream_.Get();
-    CheckCuda(cudaMemsetAsync(sums_.Get(), 0, cuda::Sum_Valid * sizeof(double), s),
-              "cudaMemsetAsync");
+    cuda::LaunchClearIteration(sums_.Get(), cuda::Sum_Valid, fill_.Get(), halt_.Get(), s);
     const float* field[3] = {Field(0), Field(1), Field(2)};
     const std::array<float, 3> inverse = {{static_cast<float>(1.0 / grid_.spacing[0]),
                                            static_cast<float>(1.0 / grid_.spacing[1]),
@@ -301,7 +301,6 @@ namespace disc
     RequireLevel("CorrectIntensity");
     PrepareFill(settings.fillRadius);
     cudaStream_t s = stream_.Get();
-    fill_.Zero(1, s);
     cuda::LaunchCoefficients(fixed_, warped_.Get(), valid_, extent_, settings.patchRadius,
                              settings.hu0, settings.aMin, settings.aMax, a_.Get(), b_.Get(),
                              fillState_.Get(), fill_.Get(), halt_.Get(), s);
@@ -402,6 +401,7 @@ namespace disc
     }
     const int batch = std::min(count, kMaxBatch);
     cudaStream_t s = stream_.Get();
+    halt_.Zero(1, s);  // also after a batch that failed before it could clear it
     // Everything a graph refers to exists before it is captured.
     history_.Allocate(window + kMaxBatch);
     history_.Upload(recentL.data(), window, s);
@@ -415,16 +415,21 @@ namespace disc
       PrepareGaussian(settings.smoothingSigma);
     }
 
-    // A graph needs the field back in its slot set after an iteration: with smoothing, the
-    // update and the three axes swap the sets four times.
-    if (captureGraphs_ && settings.smoothingSigma > 0 &&
-        !(graph_.Ready() && SameSettings(settings, graphSettings_)))
+    // The host swaps the field's slot sets once per update and once per smoothing axis, also
+    // for the iterations the device then skips; with smoothing that is four swaps, so an
+    // iteration (and a graph of one) ends in the set it began in.
+    const int swapsPerIteration = settings.smoothingSigma > 0 ? 4 : 1;
+    auto graphFits = [&]() {
+      return graph_.Ready() && SameSettings(settings, graphSettings_) && fieldSet_ == graphSet_;
+    };
+    if (captureGraphs_ && swapsPerIteration % 2 == 0 && !graphFits())
     {
       std::string reason;
       const int set = fieldSet_;
       if (graph_.Capture(s, [&]() { EnqueueIteration(settings); }, reason))
       {
         graphSettings_ = settings;
+        graphSet_ = set;
       }
       else
       {
@@ -438,9 +443,10 @@ namespace disc
       }
       fieldSet_ = set;
     }
+    const bool replay = captureGraphs_ && swapsPerIteration % 2 == 0 && graphFits();
     for (int i = 0; i < batch; i++)
     {
-      if (captureGraphs_ && graph_.Ready())
+      if (replay)
       {
         graph_.Launch(s);
       }
@@ -454,6 +460,10 @@ namespace disc
     halt_.Zero(1, s);  // the steps run again outside batches
     stream_.Synchronize("a batch of iterations");
 
+    if ((batch - hostRan_[0]) * swapsPerIteration % 2 != 0)
+    {
+      fieldSet_ = 1 - fieldSet_;  // undo the swaps of the skipped iterations' updates
+    }
     std::vector<IterationStats> stats;
     for (int i = 0; i < hostRan_[0]; i++)
     {

@@ -104,6 +104,7 @@ namespace disc
     bool captureGraphs_;
     CudaGraph graph_;
     IterationSettings graphSettings_;
+    int graphSet_ = 0;  // the field's slot set when it was captured
 
     std::vector<float> gaussian_;
     DeviceBuffer<float> gaussianWeights_;

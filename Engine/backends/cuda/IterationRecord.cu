@@ -1,5 +1,6 @@
-// The end of an iteration in a batch: its sums recorded for the host and the stopping rule of
-// StoppingRule.h evaluated on the device, so the host reads a whole batch with one wait.
+// The start and the end of an iteration in a batch: its sums cleared, then recorded for the
+// host and the stopping rule of StoppingRule.h evaluated on the device, so the host reads a
+// whole batch with one wait.
 #include "../../StoppingRule.h"
 #include "KernelCommon.cuh"
 
@@ -9,6 +10,23 @@ namespace disc
   {
     namespace
     {
+      __global__ void ClearIterationKernel(double* sums, int count, FillProgress* fill,
+                                           const int* halt)
+      {
+        if (Halted(halt))
+        {
+          return;
+        }
+        for (int i = threadIdx.x; i < count; i += blockDim.x)
+        {
+          sums[i] = 0;
+        }
+        if (threadIdx.x == 0)
+        {
+          *fill = FillProgress{};
+        }
+      }
+
       __global__ void FinishIterationKernel(const double* sums, const FillProgress* fill,
                                             int window, double epsilon, double* history,
                                             IterationSums* records, int* ran, int* halt)
@@ -34,6 +52,13 @@ namespace disc
           *halt = 1;
         }
       }
+    }
+
+    void LaunchClearIteration(double* sums, int count, FillProgress* fill, const int* halt,
+                              cudaStream_t stream)
+    {
+      ClearIterationKernel<<<1, 32, 0, stream>>>(sums, count, fill, halt);
+      CheckLaunch("ClearIterationKernel");
     }
 
     void LaunchFinishIteration(const double* sums, const FillProgress* fill, int window,

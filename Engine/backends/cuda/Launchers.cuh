@@ -46,7 +46,7 @@ namespace disc
       unsigned long long filled;   // voxels the pass filled
     };
 
-    // The fill's counters on the device, zeroed before each intensity correction. Pass p
+    // The fill's counters on the device, zeroed as each iteration starts. Pass p
     // counts into pass[p % 3] (pass 0 is the mask), reads pass[(p - 1) % 3] to decide whether
     // to run, and clears pass[(p + 1) % 3] for the next one.
     struct FillProgress
@@ -163,6 +163,10 @@ namespace disc
                         int taps, const int* halt, cudaStream_t stream);
 
     // IterationRecord.cu -----------------------------------------------------------------
+    // Starts an iteration: sums[0 .. count) and *fill to zero (halt-gated, so the last
+    // iteration's values survive a batch that stopped early).
+    void LaunchClearIteration(double* sums, int count, FillProgress* fill, const int* halt,
+                              cudaStream_t stream);
     // Ends an iteration of a batch: records the sums and the fill's counters in
     // records[index], index = *ran, increments *ran, stores l in history[window + index]
     // (history[0 .. window) holds the level's l before the batch, NaN where missing) and sets
