@@ -156,7 +156,8 @@ namespace disc
               "cudaMemsetAsync");
     cuda::LaunchValidSums(fullFixed_.Get(), fullMoving_.Get(), fullValid_.Get(), full_.Count(),
                           sums_.Get() + cuda::Sum_MeanFixed, s);
-    CheckCuda(cudaMemcpyAsync(hostSums_.Get() + cuda::Sum_MeanFixed, sums_.Get() + cuda::Sum_MeanFixed,
+    CheckCuda(cudaMemcpyAsync(hostSums_.Get() + cuda::Sum_MeanFixed,
+                              sums_.Get() + cuda::Sum_MeanFixed,
                               3 * sizeof(double), cudaMemcpyDeviceToHost, s),
               "download of the means");
     stream_.Synchronize("ValidMeans");
@@ -268,8 +269,9 @@ namespace disc
     corrected_.Zero(n, s);
     hasCorrection_ = false;
 
-    CheckCuda(cudaMemcpyAsync(hostSums_.Get() + cuda::Sum_Valid, sums_.Get() + cuda::Sum_Valid,
-                              sizeof(double), cudaMemcpyDeviceToHost, s),
+    CheckCuda(cudaMemcpyAsync(hostSums_.Get() + cuda::Sum_Valid,
+                              sums_.Get() + cuda::Sum_Valid, sizeof(double),
+                              cudaMemcpyDeviceToHost, s),
               "download of the valid count");
     stream_.Synchronize("BeginLevel");
     validCount_ = hostSums_[cuda::Sum_Valid];
