@@ -2,8 +2,7 @@
 
 namespace disc
 {
-  std::vector<IterationStats> IBackend::RunIterations(const IterationSettings& settings, int,
-                                                      const std::vector<double>&)
+  void IBackend::RunSteps(const IterationSettings& settings)
   {
     WarpMoving();
     if (settings.correct)
@@ -12,6 +11,12 @@ namespace disc
     }
     UpdateField(settings.force, settings.correct, settings.minDifference);
     SmoothField(settings.smoothingSigma);
+  }
+
+  std::vector<IterationStats> IBackend::RunIterations(const IterationSettings& settings, int,
+                                                      const std::vector<double>&)
+  {
+    RunSteps(settings);
     return {ReadStats()};
   }
 }

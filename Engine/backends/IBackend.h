@@ -99,6 +99,10 @@ namespace disc
     virtual Image DownloadCorrected() = 0;           // S' where valid, the (shifted) S elsewhere
     virtual Image DownloadA() = 0;                   // a where valid, 1 elsewhere
     virtual Image DownloadB() = 0;                   // b where valid, 0 elsewhere
+
+  protected:
+    // The steps of one iteration, in their order, as `settings` asks for them.
+    void RunSteps(const IterationSettings& settings);
   };
 
   std::unique_ptr<IBackend> CreateCpuBackend(int threads = 0);  // 0 = all hardware threads

@@ -64,7 +64,6 @@ namespace disc
     captureGraphs_(captureGraphs),
     gaussianWeights_(cuda::kMaxGaussianTaps)
   {
-    halt_.Zero(1, stream_.Get());
   }
 
   std::string CudaBackend::Name() const
@@ -98,6 +97,12 @@ namespace disc
   float* CudaBackend::OtherField(int component) const
   {
     return fieldSlots_[3 * (1 - fieldSet_) + component].Get();
+  }
+
+  cuda::FieldPair CudaBackend::CurrentToOther() const
+  {
+    return cuda::FieldPair{{Field(0), Field(1), Field(2)},
+                           {OtherField(0), OtherField(1), OtherField(2)}};
   }
 
   void CudaBackend::SetInputs(const Image& fixed, const Image& moving, const Mask& valid)
@@ -251,8 +256,7 @@ namespace disc
     if (previousShrink > 0)
     {
       // The coarser level's field, still in the current set, sampled into the other one.
-      const cuda::FieldPair field{{Field(0), Field(1), Field(2)},
-                                  {OtherField(0), OtherField(1), OtherField(2)}};
+      const cuda::FieldPair field = CurrentToOther();
       cuda::LaunchUpsampleField(field, previous, previousShrink, extent, shrink, s);
       fieldSet_ = 1 - fieldSet_;
     }
@@ -316,8 +320,7 @@ namespace disc
   void CudaBackend::UpdateField(ForceType force, bool corrected, float minDifference)
   {
     RequireLevel("UpdateField");
-    const cuda::FieldPair field{{Field(0), Field(1), Field(2)},
-                                {OtherField(0), OtherField(1), OtherField(2)}};
+    const cuda::FieldPair field = CurrentToOther();
     const std::array<float, 3> spacing = {{static_cast<float>(grid_.spacing[0]),
                                            static_cast<float>(grid_.spacing[1]),
                                            static_cast<float>(grid_.spacing[2])}};
@@ -352,8 +355,7 @@ namespace disc
     const int taps = static_cast<int>(gaussian_.size());
     for (int axis = 0; axis < 3; axis++)
     {
-      const cuda::FieldPair field{{Field(0), Field(1), Field(2)},
-                                  {OtherField(0), OtherField(1), OtherField(2)}};
+      const cuda::FieldPair field = CurrentToOther();
       cuda::LaunchConvolve(field, extent_, axis, gaussianWeights_.Get(), taps, halt_.Get(),
                            stream_.Get());
       fieldSet_ = 1 - fieldSet_;
@@ -379,13 +381,7 @@ namespace disc
 
   void CudaBackend::EnqueueIteration(const IterationSettings& settings)
   {
-    WarpMoving();
-    if (settings.correct)
-    {
-      CorrectIntensity(settings.correction);
-    }
-    UpdateField(settings.force, settings.correct, settings.minDifference);
-    SmoothField(settings.smoothingSigma);
+    RunSteps(settings);
     cuda::LaunchFinishIteration(sums_.Get(), fill_.Get(), settings.stopWindow,
                                 settings.stopEpsilon, history_.Get(), records_.Get(),
                                 ran_.Get(), halt_.Get(), stream_.Get());

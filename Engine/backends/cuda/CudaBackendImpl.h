@@ -48,6 +48,7 @@ namespace disc
     void EnqueueIteration(const IterationSettings& settings);
     float* Field(int component) const;       // the current field
     float* OtherField(int component) const;  // the slot set the next step writes
+    cuda::FieldPair CurrentToOther() const;  // for a step that reads one set, writes the other
     Image DownloadImage(const float* device) const;
 
     LogSink log_;
