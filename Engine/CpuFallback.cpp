@@ -8,11 +8,14 @@ namespace disc
                                              const RegistrationInputs& inputs,
                                              const LogSink& log, const RegistrationSetup& setup)
   {
-    try
-    {
-      DeformableRegistration registration(params, backend);
+    auto registerOn = [&](IBackend& on) {
+      DeformableRegistration registration(params, on);
       setup(registration);
       return registration.Run(inputs);
+    };
+    try
+    {
+      return registerOn(backend);
     }
     catch (const Exception& e)
     {
@@ -27,9 +30,6 @@ namespace disc
                                  " back end failed (" + e.what() + "); registering on the CPU");
       }
     }
-    const std::unique_ptr<IBackend> cpu = CreateCpuBackend();
-    DeformableRegistration registration(params, *cpu);
-    setup(registration);
-    return registration.Run(inputs);
+    return registerOn(*CreateCpuBackend());
   }
 }
