@@ -2,6 +2,7 @@
 
 #include "Exception.h"
 #include "ImageSeriesWriter.h"
+#include "JsonValues.h"
 #include "RegWriter.h"
 #include "RtStructReader.h"
 #include "RtStructWriter.h"
@@ -10,7 +11,6 @@
 #include "itk/CtCbctPipeline.h"
 
 #include <chrono>
-#include <cmath>
 
 #ifndef DISC_PLUGIN_VERSION
 #error DISC_PLUGIN_VERSION must be defined by the build
@@ -49,28 +49,13 @@ namespace disc
       }
     }
 
-    Json::Value Number(double value)
-    {
-      return std::isfinite(value) ? Json::Value(value) : Json::Value(Json::nullValue);
-    }
-
-    Json::Value IntList(const std::vector<int>& values)
-    {
-      Json::Value list(Json::arrayValue);
-      for (int v : values)
-      {
-        list.append(v);
-      }
-      return list;
-    }
-
     Json::Value RigidMetrics(const RigidResult& rigid)
     {
       Json::Value v(Json::objectValue);
       v["Initialization"] = rigid.initialization;
-      v["MetricValue"] = Number(rigid.metricValue);
-      v["IterationsPerLevel"] = IntList(rigid.iterationsPerLevel);
-      v["RotationDegrees"] = Number(rigid.transform.RotationAngleDegrees());
+      v["MetricValue"] = FiniteOrNull(rigid.metricValue);
+      v["IterationsPerLevel"] = IntArray(rigid.iterationsPerLevel);
+      v["RotationDegrees"] = FiniteOrNull(rigid.transform.RotationAngleDegrees());
       Json::Value& t = v["TranslationMm"];
       for (double c : rigid.transform.translation)
       {
@@ -84,13 +69,13 @@ namespace disc
     {
       Json::Value v(Json::objectValue);
       v["Backend"] = r.backend;
-      v["IterationsPerLevel"] = IntList(r.iterationsPerLevel);
-      v["DeltaHU"] = Number(r.deltaHU);
-      v["HU0"] = Number(r.hu0);
-      v["MedianA"] = Number(r.medianA);
-      v["AMin"] = Number(r.aMin);
-      v["AMax"] = Number(r.aMax);
-      v["FinalL"] = r.log.empty() ? Json::Value(Json::nullValue) : Number(r.log.back().l);
+      v["IterationsPerLevel"] = IntArray(r.iterationsPerLevel);
+      v["DeltaHU"] = FiniteOrNull(r.deltaHU);
+      v["HU0"] = FiniteOrNull(r.hu0);
+      v["MedianA"] = FiniteOrNull(r.medianA);
+      v["AMin"] = FiniteOrNull(r.aMin);
+      v["AMax"] = FiniteOrNull(r.aMax);
+      v["FinalL"] = r.log.empty() ? Json::Value(Json::nullValue) : FiniteOrNull(r.log.back().l);
       size_t usable = 0;
       for (uint8_t m : valid.voxels)
       {

@@ -1,5 +1,7 @@
 #include "ParamsJson.h"
 
+#include "JsonValues.h"
+
 #include <cmath>
 
 namespace disc
@@ -9,16 +11,6 @@ namespace disc
     Json::Value AutoOrNumber(double value)
     {
       return std::isnan(value) ? Json::Value(Json::nullValue) : Json::Value(value);
-    }
-
-    Json::Value RadiusToJson(const std::array<int, 3>& radius)
-    {
-      Json::Value v(Json::arrayValue);
-      for (int r : radius)
-      {
-        v.append(r);
-      }
-      return v;
     }
   }
 
@@ -35,8 +27,8 @@ namespace disc
     v["SmoothingSigma"] = params.smoothingSigma;
     v["IntensityDifferenceThreshold"] = params.intensityDifferenceThreshold;
     v["GlobalShift"] = params.globalShift;
-    v["PatchRadius"] = RadiusToJson(params.patchRadius);
-    v["FillRadius"] = RadiusToJson(params.fillRadius);
+    v["PatchRadius"] = IntArray(params.patchRadius);
+    v["FillRadius"] = IntArray(params.fillRadius);
     v["FillH"] = params.fillH;
     v["HU0"] = AutoOrNumber(params.hu0);
     v["HU0Floor"] = params.hu0Floor;

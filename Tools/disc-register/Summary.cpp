@@ -1,29 +1,23 @@
 #include "Summary.h"
 
 #include "Exception.h"
+#include "JsonValues.h"
 
 #include <json/writer.h>
 
-#include <cmath>
 #include <fstream>
 
 namespace disc
 {
   namespace
   {
-    // NaN ("derived" or "not applicable") becomes null.
-    Json::Value Number(double value)
-    {
-      return std::isfinite(value) ? Json::Value(value) : Json::Value(Json::nullValue);
-    }
-
     template <typename TArray>
     Json::Value Array(const TArray& values)
     {
       Json::Value out(Json::arrayValue);
       for (const auto& v : values)
       {
-        out.append(Number(v));
+        out.append(FiniteOrNull(v));
       }
       return out;
     }
@@ -42,7 +36,7 @@ namespace disc
       out["matrixMaps"] = "CBCT LPS point -> CT LPS point (mm)";
       out["translationMm"] = Array(rigid.transform.translation);
       out["rotationDegrees"] = rigid.transform.RotationAngleDegrees();
-      out["metric"] = params.rigid.enabled ? Number(rigid.metricValue) : Json::Value(Json::nullValue);
+      out["metric"] = params.rigid.enabled ? FiniteOrNull(rigid.metricValue) : Json::Value(Json::nullValue);
       out["iterationsPerLevel"] = Array(rigid.iterationsPerLevel);
       out["seconds"] = rigid.seconds;
       return out;
@@ -52,11 +46,11 @@ namespace disc
     {
       Json::Value out;
       out["backend"] = r.backend;
-      out["deltaHU"] = Number(r.deltaHU);
-      out["hu0"] = Number(r.hu0);
-      out["medianA"] = Number(r.medianA);
-      out["aMin"] = Number(r.aMin);
-      out["aMax"] = Number(r.aMax);
+      out["deltaHU"] = FiniteOrNull(r.deltaHU);
+      out["hu0"] = FiniteOrNull(r.hu0);
+      out["medianA"] = FiniteOrNull(r.medianA);
+      out["aMin"] = FiniteOrNull(r.aMin);
+      out["aMax"] = FiniteOrNull(r.aMax);
       out["iterationsPerLevel"] = Array(r.iterationsPerLevel);
       out["seconds"] = r.seconds;
       Json::Value log(Json::arrayValue);
@@ -65,10 +59,10 @@ namespace disc
         Json::Value line;
         line["level"] = record.level;
         line["iteration"] = record.iteration;
-        line["l"] = Number(record.l);
-        line["meanA"] = Number(record.meanA);
-        line["meanB"] = Number(record.meanB);
-        line["maskedFraction"] = Number(record.maskedFraction);
+        line["l"] = FiniteOrNull(record.l);
+        line["meanA"] = FiniteOrNull(record.meanA);
+        line["meanB"] = FiniteOrNull(record.meanB);
+        line["maskedFraction"] = FiniteOrNull(record.maskedFraction);
         line["fillPasses"] = record.fillPasses;
         line["seconds"] = record.seconds;
         log.append(line);
