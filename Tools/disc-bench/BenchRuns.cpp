@@ -98,6 +98,11 @@ namespace disc
       summary.backend = summary.result.backend;
       summary.wallSeconds = Median(walls);
       summary.engineSeconds = summary.result.seconds;
+      summary.outsideLevelsSeconds = summary.result.seconds;
+      for (double seconds : summary.result.secondsPerLevel)
+      {
+        summary.outsideLevelsSeconds -= seconds;
+      }
       summary.meanTruthErrorMm = MeanTruthError(summary.result.field, c);
       summary.levels = Levels(summary.result, c.cbct.geometry);
       return summary;

@@ -27,6 +27,8 @@ namespace disc
       std::string mode;
       double wallSeconds = 0;    // median over the repetitions, back-end creation excluded
       double engineSeconds = 0;  // the driver's own count (RegistrationResult::seconds)
+      double outsideLevelsSeconds = 0;  // engineSeconds less the levels: upload, means,
+                                        // median(a), the final warp and the downloads
       double meanTruthErrorMm = 0;  // mean |u - truth| over valid voxels
       std::vector<LevelSummary> levels;  // coarsest first
       RegistrationResult result;         // of the last repetition
@@ -47,7 +49,8 @@ namespace disc
 
 #if defined(DISC_BENCH_WITH_ITK)
     // ITK's SymmetricForcesDemonsRegistrationFilter in ITK's multi-resolution framework, with
-    // the levels, iterations per level and field smoothing `reference` (a demons run) used.
+    // the levels, iterations per level, field smoothing and CBCT mean shift (delta HU) that
+    // `reference` (a demons run) used.
     RunSummary RunItkSymmetricDemons(const BenchCase& c, const RunSummary& reference,
                                      double smoothingSigma);
 #endif

@@ -8,6 +8,7 @@
 #include <itkMultiResolutionPDEDeformableRegistration.h>
 #include <itkSymmetricForcesDemonsRegistrationFilter.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -20,7 +21,8 @@ namespace disc
       using ItkImage = itk::Image<float, 3>;
       using ItkField = itk::Image<itk::Vector<float, 3>, 3>;
 
-      ItkImage::Pointer ToItk(const Image& image)
+      // `shift` (HU) is added to every voxel.
+      ItkImage::Pointer ToItk(const Image& image, float shift)
       {
         auto out = ItkImage::New();
         ItkImage::RegionType region;
@@ -45,7 +47,8 @@ namespace disc
         }
         out->SetDirection(direction);
         out->Allocate();
-        std::copy(image.voxels.begin(), image.voxels.end(), out->GetBufferPointer());
+        std::transform(image.voxels.begin(), image.voxels.end(), out->GetBufferPointer(),
+                       [shift](float v) { return v + shift; });
         return out;
       }
     }
@@ -56,8 +59,9 @@ namespace disc
       using Demons = itk::SymmetricForcesDemonsRegistrationFilter<ItkImage, ItkImage, ItkField>;
       using MultiResolution =
         itk::MultiResolutionPDEDeformableRegistration<ItkImage, ItkImage, ItkField, float>;
-      const ItkImage::Pointer fixed = ToItk(c.cbct);
-      const ItkImage::Pointer moving = ToItk(c.ct);
+      // The CBCT gets the engine's global mean match, as our demons saw it.
+      const ItkImage::Pointer fixed = ToItk(c.cbct, static_cast<float>(reference.result.deltaHU));
+      const ItkImage::Pointer moving = ToItk(c.ct, 0);
       auto demons = Demons::New();
       demons->SmoothDisplacementFieldOn();
       demons->SetStandardDeviations(smoothingSigma);  // voxels of each level, as ours
