@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libinsighttoolkit5-dev libgdcm-tools
+  libfftw3-dev  # ITK's FFT module links it; the ITK package only recommends it
   libdcmtk-dev dcmtk
   orthanc orthanc-dev orthanc-webviewer
   libjsoncpp-dev zlib1g-dev
