@@ -49,8 +49,8 @@ namespace disc
 
 #if defined(DISC_BENCH_WITH_ITK)
     // ITK's SymmetricForcesDemonsRegistrationFilter in ITK's multi-resolution framework, with
-    // the levels, iterations per level, field smoothing and CBCT mean shift (delta HU) that
-    // `reference` (a demons run) used.
+    // the levels, iterations per level and field smoothing `reference` (a demons run) used, on
+    // the CBCT shifted by the engine's global mean match.
     RunSummary RunItkSymmetricDemons(const BenchCase& c, const RunSummary& reference,
                                      double smoothingSigma);
 #endif

@@ -3,6 +3,8 @@
 // paper makes. Built only with ITK (the GPU machine has none).
 #include "BenchRuns.h"
 
+#include "backends/cpu/CpuBackend.h"
+
 #include <itkImage.h>
 #include <itkImportImageFilter.h>
 #include <itkMultiResolutionPDEDeformableRegistration.h>
@@ -51,6 +53,16 @@ namespace disc
                        [shift](float v) { return v + shift; });
         return out;
       }
+
+      // The engine's global mean match (RegistrationResult::deltaHU), computed as the engine
+      // does, so that ITK sees the CBCT our demons see, with or without a CUDA run before it.
+      float EngineMeanShift(const BenchCase& c)
+      {
+        CpuBackend backend(0);
+        backend.SetInputs(c.cbct, c.ct, c.valid);
+        const std::array<double, 2> means = backend.ValidMeans();
+        return static_cast<float>(means[1] - means[0]);
+      }
     }
 
     RunSummary RunItkSymmetricDemons(const BenchCase& c, const RunSummary& reference,
@@ -59,8 +71,7 @@ namespace disc
       using Demons = itk::SymmetricForcesDemonsRegistrationFilter<ItkImage, ItkImage, ItkField>;
       using MultiResolution =
         itk::MultiResolutionPDEDeformableRegistration<ItkImage, ItkImage, ItkField, float>;
-      // The CBCT gets the engine's global mean match, as our demons saw it.
-      const ItkImage::Pointer fixed = ToItk(c.cbct, static_cast<float>(reference.result.deltaHU));
+      const ItkImage::Pointer fixed = ToItk(c.cbct, EngineMeanShift(c));
       const ItkImage::Pointer moving = ToItk(c.ct, 0);
       auto demons = Demons::New();
       demons->SmoothDisplacementFieldOn();
