@@ -68,6 +68,12 @@ namespace disc
     }
   }
 
+  double GlobalMeanShift(IBackend& backend)
+  {
+    const std::array<double, 2> means = backend.ValidMeans();
+    return means[1] - means[0];
+  }
+
   DeformableRegistration::DeformableRegistration(const RegistrationParams& params,
                                                  IBackend& backend) :
     params_(params),
@@ -110,9 +116,7 @@ namespace disc
     result.backend = backend_.Name();
     backend_.SetInputs(*inputs.fixed, *inputs.moving, *inputs.valid);
 
-    // Global mean match of the CBCT to the CT.
-    const std::array<double, 2> means = backend_.ValidMeans();
-    result.deltaHU = params_.globalShift ? means[1] - means[0] : 0.0;
+    result.deltaHU = params_.globalShift ? GlobalMeanShift(backend_) : 0.0;
     if (result.deltaHU != 0)
     {
       backend_.ShiftFixed(static_cast<float>(result.deltaHU));

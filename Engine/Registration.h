@@ -62,6 +62,10 @@ namespace disc
     double seconds = 0;
   };
 
+  // The global mean match of the CBCT to the CT (RegistrationResult::deltaHU): mean moving minus
+  // mean fixed over the valid voxels of the inputs `backend` holds.
+  double GlobalMeanShift(IBackend& backend);
+
   class DeformableRegistration
   {
   public:

@@ -3,6 +3,7 @@
 // paper makes. Built only with ITK (the GPU machine has none).
 #include "BenchRuns.h"
 
+#include "Registration.h"
 #include "backends/cpu/CpuBackend.h"
 
 #include <itkImage.h>
@@ -54,14 +55,13 @@ namespace disc
         return out;
       }
 
-      // The engine's global mean match (RegistrationResult::deltaHU), computed as the engine
-      // does, so that ITK sees the CBCT our demons see, with or without a CUDA run before it.
+      // The engine's global mean match, so that ITK sees the CBCT our demons see, with or
+      // without a CUDA run before it.
       float EngineMeanShift(const BenchCase& c)
       {
         CpuBackend backend(0);
         backend.SetInputs(c.cbct, c.ct, c.valid);
-        const std::array<double, 2> means = backend.ValidMeans();
-        return static_cast<float>(means[1] - means[0]);
+        return static_cast<float>(GlobalMeanShift(backend));
       }
     }
 
