@@ -163,6 +163,7 @@ namespace disc
       Log(LogLevel::Info, s.str());
     }
 
+    result.secondsBeforeLevels = SecondsSince(start);
     const std::vector<double> weights = LevelWeights(full, params_.levels);
     double doneBefore = 0;
     result.iterationsPerLevel.assign(params_.levels, 0);

@@ -57,6 +57,7 @@ namespace disc
     double aMax = NAN;
     std::vector<int> iterationsPerLevel;  // index = level
     std::vector<double> secondsPerLevel;  // index = level: from its set-up to its last iteration
+    double secondsBeforeLevels = 0;       // inputs' upload, mean match, median(a)
     std::vector<IterationRecord> log;
     std::string backend;
     double seconds = 0;

@@ -98,10 +98,11 @@ namespace disc
       summary.backend = summary.result.backend;
       summary.wallSeconds = Median(walls);
       summary.engineSeconds = summary.result.seconds;
-      summary.outsideLevelsSeconds = summary.result.seconds;
+      summary.beforeLevelsSeconds = summary.result.secondsBeforeLevels;
+      summary.afterLevelsSeconds = summary.result.seconds - summary.result.secondsBeforeLevels;
       for (double seconds : summary.result.secondsPerLevel)
       {
-        summary.outsideLevelsSeconds -= seconds;
+        summary.afterLevelsSeconds -= seconds;
       }
       summary.meanTruthErrorMm = MeanTruthError(summary.result.field, c);
       summary.levels = Levels(summary.result, c.cbct.geometry);

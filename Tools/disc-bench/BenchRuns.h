@@ -27,8 +27,8 @@ namespace disc
       std::string mode;
       double wallSeconds = 0;    // median over the repetitions, back-end creation excluded
       double engineSeconds = 0;  // the driver's own count (RegistrationResult::seconds)
-      double outsideLevelsSeconds = 0;  // engineSeconds less the levels: upload, means,
-                                        // median(a), the final warp and the downloads
+      double beforeLevelsSeconds = 0;  // upload, mean match, median(a)
+      double afterLevelsSeconds = 0;   // the final warp and the downloads
       double meanTruthErrorMm = 0;  // mean |u - truth| over valid voxels
       std::vector<LevelSummary> levels;  // coarsest first
       RegistrationResult result;         // of the last repetition

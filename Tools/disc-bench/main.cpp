@@ -123,8 +123,9 @@ namespace
       std::printf("  (%7.1fx the published %.0f s)", published / run.wallSeconds, published);
     }
     std::printf("  field error vs truth %.3f mm\n", run.meanTruthErrorMm);
-    std::printf("      outside the levels (upload, set-up, downloads): %.1f ms\n",
-                1e3 * run.outsideLevelsSeconds);
+    std::printf("      before the levels (upload, mean match, median(a)): %.1f ms; after them "
+                "(final warp, downloads): %.1f ms\n",
+                1e3 * run.beforeLevelsSeconds, 1e3 * run.afterLevelsSeconds);
     for (const LevelSummary& level : run.levels)
     {
       std::printf("      level %d (%s): %3d iterations, %8.3f ms/iteration\n", level.level,
@@ -139,7 +140,8 @@ namespace
     json.String("mode", run.mode);
     json.Number("wallSeconds", run.wallSeconds);
     json.Number("engineSeconds", run.engineSeconds);
-    json.Number("outsideLevelsSeconds", run.outsideLevelsSeconds);
+    json.Number("beforeLevelsSeconds", run.beforeLevelsSeconds);
+    json.Number("afterLevelsSeconds", run.afterLevelsSeconds);
     json.Number("publishedSeconds", published);
     json.Number("speedupVsPublished", published > 0 ? published / run.wallSeconds : NAN);
     json.Number("meanTruthErrorMm", run.meanTruthErrorMm);

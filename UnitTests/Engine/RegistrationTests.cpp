@@ -109,6 +109,10 @@ TEST(Registration, ConvergesBeforeTheIterationCapAndLogsEveryIteration)
   EXPECT_TRUE(std::isfinite(r.log.back().l));
   EXPECT_TRUE(std::isfinite(r.log.back().meanA));
   EXPECT_EQ(r.log.back().level, 0);
+  // The timings partition the run: preparation, each level, then the downloads.
+  EXPECT_GT(r.secondsBeforeLevels, 0.0);
+  EXPECT_LE(r.secondsBeforeLevels + r.secondsPerLevel[0] + r.secondsPerLevel[1], r.seconds);
+  EXPECT_LE(r.secondsBeforeLevels, r.log.front().seconds);
 }
 
 TEST(Registration, ReportsProgressAndStopsWhenCancelled)
