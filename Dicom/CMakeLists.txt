@@ -10,6 +10,7 @@ add_library(disc_dicom STATIC
   DicomDataset.cpp
   SeriesReader.cpp
   ImageSeriesWriter.cpp
+  RegGrid.cpp
   RegWriter.cpp
   RegReader.cpp
   RtStructReader.cpp

@@ -108,25 +108,21 @@ namespace disc
       }
     }
 
-    if (input.gridStep < 1)
+    if (!(input.gridSpacingMm >= 0) || !std::isfinite(input.gridSpacingMm))
     {
-      throw Exception(ErrorKind::BadParameter, "the deformation grid step must be at least 1");
+      throw Exception(ErrorKind::BadParameter, "the vector grid spacing must be 0 (the CBCT grid) or a positive number of mm");
     }
-    const int step = input.gridStep;
-    int n[3];
-    for (int a = 0; a < 3; a++)
-    {
-      n[a] = (g.size[a] - 1) / step + 1;
-    }
+    const DisplacementField vectorGrid = ResampleField(field, CoarseVectorGrid(g, input.gridSpacingMm));
+    const Geometry& v = vectorGrid.geometry;
+    const int n[3] = {v.size[0], v.size[1], v.size[2]};
 
     // DICOM's grid runs along row, column and row x column. A left-handed grid (k along -normal)
-    // is written from its last slice, so that file slice k is slice last - k * step here.
-    const Mat3& d = g.direction;
+    // is written from its last slice, so that file slice k is slice n - 1 - k here.
+    const Mat3& d = v.direction;
     const Vec3 normal{{d[1][0] * d[2][1] - d[2][0] * d[1][1], d[2][0] * d[0][1] - d[0][0] * d[2][1],
                        d[0][0] * d[1][1] - d[1][0] * d[0][1]}};
     const bool flipped = normal[0] * d[0][2] + normal[1] * d[1][2] + normal[2] * d[2][2] < 0;
-    const int lastSlice = (n[2] - 1) * step;
-    const Vec3 start = g.IndexToPoint({{0, 0, flipped ? static_cast<double>(lastSlice) : 0.0}});
+    const Vec3 start = v.IndexToPoint({{0, 0, flipped ? static_cast<double>(n[2] - 1) : 0.0}});
 
     // D(x) = L u(x): the engine's offset turned by the pre-deformation matrix' linear part.
     const Mat3& l = input.cbctToCt.matrix;
@@ -134,12 +130,12 @@ namespace disc
     size_t target = 0;
     for (int k = 0; k < n[2]; k++)
     {
-      const int sourceK = flipped ? lastSlice - k * step : k * step;
+      const int sourceK = flipped ? n[2] - 1 - k : k;
       for (int j = 0; j < n[1]; j++)
       {
         for (int i = 0; i < n[0]; i++, target++)
         {
-          const Vec3 u = field.LpsAt(g.Index(i * step, j * step, sourceK));
+          const Vec3 u = vectorGrid.LpsAt(v.Index(i, j, sourceK));
           for (int r = 0; r < 3; r++)
           {
             vectors[3 * target + r] = static_cast<Float32>(l[r][0] * u[0] + l[r][1] * u[1] + l[r][2] * u[2]);
@@ -182,13 +178,17 @@ namespace disc
     PutString(data, DCM_ContentDescription, input.contentDescription);
     PutString(data, DCM_ContentCreatorName, "");
 
-    // Item 1: the registered frame itself (identity), naming the CBCT images.
-    DcmItem& identity = AppendItem(data, DCM_DeformableRegistrationSequence);
-    PutString(identity, DCM_SourceFrameOfReferenceUID, input.fixed.frameOfReferenceUid);
-    PutImages(identity, input.fixed);
-    AppendCode(identity, DCM_RegistrationTypeCodeSequence, "125021", "DCM", "Frame of Reference Identity");
+    // The registered frame itself (identity), naming the CBCT images, unless the CT's item
+    // already stands for that frame of reference UID.
+    if (input.fixed.frameOfReferenceUid != input.moving.frameOfReferenceUid)
+    {
+      DcmItem& identity = AppendItem(data, DCM_DeformableRegistrationSequence);
+      PutString(identity, DCM_SourceFrameOfReferenceUID, input.fixed.frameOfReferenceUid);
+      PutImages(identity, input.fixed);
+      AppendCode(identity, DCM_RegistrationTypeCodeSequence, "125021", "DCM", "Frame of Reference Identity");
+    }
 
-    // Item 2: CT (source) sampled into the CBCT frame: x_CT = M_pre x + D(x).
+    // The CT (source) sampled into the CBCT frame: x_CT = M_pre x + D(x).
     DcmItem& deformable = AppendItem(data, DCM_DeformableRegistrationSequence);
     PutString(deformable, DCM_SourceFrameOfReferenceUID, input.moving.frameOfReferenceUid);
     PutImages(deformable, input.moving);
@@ -202,7 +202,7 @@ namespace disc
     PutDecimals(grid, DCM_ImageOrientationPatient, {d[0][0], d[1][0], d[2][0], d[0][1], d[1][1], d[2][1]});
     PutDecimals(grid, DCM_ImagePositionPatient, {start[0], start[1], start[2]});
     const Uint32 dimensions[3] = {static_cast<Uint32>(n[0]), static_cast<Uint32>(n[1]), static_cast<Uint32>(n[2])};
-    const Float64 resolution[3] = {g.spacing[0] * step, g.spacing[1] * step, g.spacing[2] * step};
+    const Float64 resolution[3] = {v.spacing[0], v.spacing[1], v.spacing[2]};
     if (grid.putAndInsertUint32Array(DCM_GridDimensions, dimensions, 3).bad() ||
         grid.putAndInsertFloat64Array(DCM_GridResolution, resolution, 3).bad() ||
         grid.putAndInsertFloat32Array(DCM_VectorGridData, vectors.data(),

@@ -9,12 +9,17 @@
 // the Source RCS is the CT's (Source Frame of Reference UID). The engine maps a CBCT point x to the
 // CT point R(x + u(x)) = R x + L u(x), with R = cbctToCt (linear part L) and u its pull field. So we
 // write M_pre = R (the rigid pre-alignment), no post matrix (identity), and D(x) = L u(x): float32
-// offsets in LPS mm, at the voxel centres of the CBCT grid, x fastest.
-// The Deformable Registration Sequence has two items: the registered frame itself (identity,
-// "Frame of Reference Identity", Referenced Image Sequence = the CBCT slices) and the CT (the
-// matrix and grid above, "Image Content-based Alignment", Referenced Image Sequence = the CT
-// slices). Both series are also listed in the Common Instance Reference module.
+// offsets in LPS mm, x fastest, on a grid in the Registered RCS with the CBCT's origin and
+// directions and at most gridSpacingMm between nodes (RegGrid.h: u resampled trilinearly).
+// The Deformable Registration Sequence holds one item per Source Frame of Reference UID, so a
+// reader never has to choose between two registrations of one frame: the CT's (the matrix and
+// grid above, "Image Content-based Alignment", Referenced Image Sequence = the CT slices) and,
+// only when the CBCT's frame differs from it, the registered frame itself (identity, "Frame of
+// Reference Identity", Referenced Image Sequence = the CBCT slices). When both series share one
+// frame of reference UID the CT's item alone applies, to the CT slices it lists. Both series are
+// also listed in the Common Instance Reference module.
 #include "DicomTypes.h"
+#include "RegGrid.h"
 #include "Volume.h"
 #include "itk/RigidTransform.h"
 
@@ -28,9 +33,9 @@ namespace disc
     SeriesInfo moving;  // CT: the source frame
     RigidTransform cbctToCt;
     const DisplacementField* field = nullptr;  // the engine's field, on the CBCT grid
-    // The grid holds every gridStep-th CBCT voxel along each axis (1: the CBCT grid itself). A
-    // 512x512x134 CBCT makes a 420 MB object at step 1, 53 MB at step 2.
-    int gridStep = 1;
+    // Largest distance between vector grid nodes along each axis (CoarseVectorGrid); 0: the
+    // CBCT grid itself (a 512x512x134 CBCT then makes a 420 MB object).
+    double gridSpacingMm = kDefaultVectorGridSpacingMm;
 
     std::string seriesInstanceUid;  // empty: a new series
     int seriesNumber = 1;
@@ -45,7 +50,7 @@ namespace disc
   };
 
   // Throws disc::Exception(BadInput) when the field is missing, its grid size does not match the
-  // CBCT slice count, or a frame of reference UID is empty; BadParameter for a gridStep below 1 or
-  // a content label longer than 16 characters.
+  // CBCT slice count, or a frame of reference UID is empty; BadParameter for a negative or
+  // non-finite gridSpacingMm or a content label longer than 16 characters.
   DicomInstance WriteDeformableRegistration(const DeformableRegistrationInput& input);
 }

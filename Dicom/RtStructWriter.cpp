@@ -78,6 +78,22 @@ namespace disc
     {
       throw Exception(ErrorKind::BadParameter, "the Structure Set Label must have 1 to 16 characters");
     }
+    if (options.approvalStatus != "UNAPPROVED" && options.approvalStatus != "APPROVED" &&
+        options.approvalStatus != "REJECTED")
+    {
+      throw Exception(ErrorKind::BadParameter, "unknown approval status '" + options.approvalStatus + "'");
+    }
+    if (!options.observations.empty() && options.observations.size() != structures.size())
+    {
+      throw Exception(ErrorKind::BadParameter, "observation texts must be given for every structure or none");
+    }
+    for (const auto& observation : options.observations)
+    {
+      if (observation.label.size() > 16)
+      {
+        throw Exception(ErrorKind::BadParameter, "an ROI Observation Label has more than 16 characters");
+      }
+    }
 
     DcmFileFormat file;
     DcmDataset& data = *file.getDataset();
@@ -119,9 +135,24 @@ namespace disc
     {
       AppendReference(series, DCM_ContourImageSequence, reference);
     }
-
-    for (const auto& structure : structures)
+    if (!options.predecessorSopInstanceUid.empty())
     {
+      AppendReference(data, DCM_PredecessorStructureSetSequence,
+                      {UID_RTStructureSetStorage, options.predecessorSopInstanceUid});
+    }
+
+    // Approval: who reviewed it, when (type 2C: only for a reviewed set).
+    PutString(data, DCM_ApprovalStatus, options.approvalStatus);
+    if (options.approvalStatus != "UNAPPROVED")
+    {
+      PutString(data, DCM_ReviewDate, date);
+      PutString(data, DCM_ReviewTime, time);
+      PutString(data, DCM_ReviewerName, "");
+    }
+
+    for (size_t s = 0; s < structures.size(); s++)
+    {
+      const Structure& structure = structures[s];
       const std::string number = std::to_string(structure.number);
       DcmItem& roi = AppendItem(data, DCM_StructureSetROISequence);
       PutString(roi, DCM_ROINumber, number);
@@ -158,9 +189,43 @@ namespace disc
       DcmItem& observation = AppendItem(data, DCM_RTROIObservationsSequence);
       PutString(observation, DCM_ObservationNumber, number);
       PutString(observation, DCM_ReferencedROINumber, number);
+      if (!options.observations.empty())
+      {
+        PutString(observation, DCM_ROIObservationLabel, options.observations[s].label);
+        PutString(observation, DCM_ROIObservationDescription, options.observations[s].description);
+      }
       PutString(observation, DCM_RTROIInterpretedType, structure.interpretedType);
       PutString(observation, DCM_ROIInterpreter, "");
     }
     return {sopInstanceUid, EncodeDicom(file)};
+  }
+
+  RoiObservationText PropagationObservation(const std::string& sourceRoiName, double shareKept)
+  {
+    // Below this share a cut is reported (a voxel or two lost at the border is not news).
+    const double kWholeShare = 0.995;
+    const int percent = static_cast<int>(std::floor(100 * shareKept));
+    RoiObservationText text;
+    if (shareKept >= kWholeShare)
+    {
+      text.label = "PROPAGATED";
+      text.description = "Propagated by DISC from ROI '" + sourceRoiName +
+                         "'; lies within the CBCT's reconstructed field of view. Unapproved: review before use.";
+    }
+    else
+    {
+      text.label = "CLIPPED " + std::to_string(percent) + "%";
+      text.description = "Propagated by DISC from ROI '" + sourceRoiName + "'; only " + std::to_string(percent) +
+                         "% of its propagated volume lies within the CBCT's reconstructed field of view, the rest "
+                         "was cut off. Unapproved: review before use.";
+    }
+    return text;
+  }
+
+  std::string PropagatedSetDescription(const std::string& sourceLabel, const SeriesInfo& imageSeries)
+  {
+    return "Propagated by DISC deformable image registration from structure set '" + sourceLabel +
+           "' onto series '" + imageSeries.seriesDescription + "' (" + std::to_string(imageSeries.seriesNumber) +
+           "), clipped to its field of view. UNAPPROVED: review before clinical use.";
   }
 }

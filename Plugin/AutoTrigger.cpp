@@ -5,10 +5,11 @@
 namespace disc
 {
   AutoTrigger::AutoTrigger(IDicomStore& store, const Configuration& config, ResultRegistry& registry,
-                           Submitter submit, Logger log) :
+                           AutomationEvents& events, Submitter submit, Logger log) :
     store_(store),
     config_(config),
     registry_(registry),
+    events_(events),
     submit_(std::move(submit)),
     log_(std::move(log))
   {
@@ -67,32 +68,53 @@ namespace disc
         seriesId = queue_.front();
         queue_.pop_front();
       }
-      try
-      {
-        log_(Process(seriesId));
-      }
-      catch (const std::exception& e)
-      {
-        log_("automatic registration of series " + seriesId + " not submitted: " + e.what());
-      }
+      Process(seriesId);
     }
   }
 
   std::string AutoTrigger::Process(const std::string& seriesId)
   {
+    try
+    {
+      bool skipped = false;
+      const std::string decision = Decide(seriesId, skipped);
+      if (skipped)
+      {
+        events_.Record("skipped", seriesId, decision);
+      }
+      log_(skipped ? LogLevel::Warning : LogLevel::Info, "automatic registration: " + decision);
+      return decision;
+    }
+    catch (const std::exception& e)
+    {
+      const std::string reason = std::string("series ") + seriesId + " not submitted: " + e.what();
+      events_.Record("failed", seriesId, reason);
+      log_(LogLevel::Warning, "automatic registration: " + reason);
+      return reason;
+    }
+  }
+
+  std::string AutoTrigger::Decide(const std::string& seriesId, bool& skipped)
+  {
+    skipped = true;
     StoredSeries cbct;
     if (!store_.LookupSeries(cbct, seriesId))
     {
       return "series " + seriesId + " is gone";
     }
     const OutputPredicate recorded = [this](const StoredSeries& s) { return registry_.IsOutput(s); };
-    if (IsOwnOutput(cbct, recorded))
+    // A corrected CBCT keeps its source's manufacturer: one that another DISC server forwarded
+    // is known by its derived image type and our description.
+    const bool forwardedOutput = cbct.imageType.find("DERIVED") != std::string::npos &&
+                                 cbct.seriesDescription.rfind(config_.outputs.correctedCbct, 0) == 0;
+    if (IsOwnOutput(cbct, recorded) || forwardedOutput)
     {
+      skipped = false;  // not a candidate: our own result
       return "series " + seriesId + " is a DISC output: ignored";
     }
     if (!IsCbct(cbct, config_.cbct))
     {
-      return "series " + seriesId + " is not a CBCT";
+      return "series " + seriesId + " (" + cbct.modality + ", \"" + cbct.seriesDescription + "\") is not a CBCT";
     }
 
     const std::vector<StoredSeries> series = store_.ListPatientSeries(cbct.patientId);
@@ -123,6 +145,7 @@ namespace disc
     request.priority = config_.jobPriority;
     CheckRegistrationPair(request.ct, request.cbct);
     submit_(request);
+    skipped = false;
     return "CBCT " + seriesId + ": registration to CT " + choice.ct->id + " submitted" +
            (choice.structureSet != nullptr ? " with RTSTRUCT " + choice.structureSet->instanceId : " without structures");
   }

@@ -3,9 +3,13 @@
 // each StableSeries (the REST API must not be called from inside it); a worker thread then
 // classifies the series, chooses the patient's planning CT and submits one job per new pair.
 // Our own outputs are ignored and a pair already registered (or tried since start-up) is not
-// submitted again; a REST request registers a pair again on demand.
+// submitted again; a REST request registers a pair again on demand. Every other series that is
+// not submitted (not a CBCT, no planning CT, already registered, an error) is logged as a
+// WARNING and recorded, with its reason, in AutomationEvents.
+#include "AutomationEvents.h"
 #include "Configuration.h"
 #include "DicomStore.h"
+#include "Log.h"
 #include "RegistrationRequest.h"
 #include "ResultRegistry.h"
 
@@ -23,10 +27,10 @@ namespace disc
   {
   public:
     using Submitter = std::function<void(const RegistrationRequest& request)>;
-    using Logger = std::function<void(const std::string& message)>;
+    using Logger = std::function<void(LogLevel level, const std::string& message)>;
 
     AutoTrigger(IDicomStore& store, const Configuration& config, ResultRegistry& registry,
-                Submitter submit, Logger log);
+                AutomationEvents& events, Submitter submit, Logger log);
     ~AutoTrigger();
 
     void Start();
@@ -35,15 +39,17 @@ namespace disc
     // Safe to call from the change callback: never blocks on Orthanc.
     void Enqueue(const std::string& seriesId);
 
-    // What the worker does with one series; returns a line saying what was decided.
+    // What the worker does with one series; logs and returns a line saying what was decided.
     std::string Process(const std::string& seriesId);
 
   private:
     void Run();
+    std::string Decide(const std::string& seriesId, bool& skipped);
 
     IDicomStore& store_;
     const Configuration& config_;
     ResultRegistry& registry_;
+    AutomationEvents& events_;
     Submitter submit_;
     Logger log_;
 

@@ -22,6 +22,7 @@ add_library(disc_plugin_core STATIC
   SeriesClassifier.cpp
   RegistrationRequest.cpp
   ResultRegistry.cpp
+  AutomationEvents.cpp
   AutoTrigger.cpp
   RegistrationTask.cpp
 )
@@ -44,6 +45,7 @@ add_library(OrthancDISC SHARED
   OrthancJob.cpp
   OrthancStore.cpp
   ResultUploader.cpp
+  ResultForwarder.cpp
   RegistrationJob.cpp
   DiscPlugin.cpp
   RestApi.cpp

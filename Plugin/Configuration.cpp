@@ -302,6 +302,13 @@ namespace disc
       }
     }
 
+    reader.Double(config.regGridSpacingMm, "RegGridSpacing");
+    if (config.regGridSpacingMm < 0 || config.regGridSpacingMm > 50)
+    {
+      throw ConfigurationError(reader.Key("RegGridSpacing") + " must be 0 (the CBCT grid) or a spacing in mm up to 50");
+    }
+    reader.String(config.forwardTo, "ForwardTo");
+
     if (const Json::Value* parameters = reader.Find("Parameters"))
     {
       ApplyParameters(config.parameters, *parameters, reader.Key("Parameters"), false);

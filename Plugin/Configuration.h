@@ -5,6 +5,7 @@
 // the offending key, so a bad configuration stops Orthanc with a message a person can act on.
 #include "Params.h"
 #include "ParamsJson.h"
+#include "RegGrid.h"
 
 #include <json/value.h>
 
@@ -63,6 +64,8 @@ namespace disc
     CbctRules cbct;
     PlanningCtRules planningCt;
     OutputDescriptions outputs;
+    double regGridSpacingMm = kDefaultVectorGridSpacingMm;  // REG vector grid spacing; 0: the CBCT grid
+    std::string forwardTo;  // Orthanc modality or DICOMweb server receiving the outputs; empty: none
     RegistrationParams parameters;  // defaults of every job; Device is the top-level "Device"
   };
 

@@ -24,16 +24,25 @@ namespace disc
   DiscPlugin::DiscPlugin(Configuration config) :
     config_(std::move(config)),
     registry_(SaveRegistry),
-    trigger_(store_, config_, registry_,
+    trigger_(store_, config_, registry_, events_,
              [this](const RegistrationRequest& request) { Submit(request, true); },
-             [](const std::string& message) { LogInfo(message); })
+             [](LogLevel level, const std::string& message) {
+               if (level == LogLevel::Info)
+               {
+                 LogInfo(message);
+               }
+               else
+               {
+                 LogWarning(message);
+               }
+             })
   {
     RegistrationJob::SetConcurrency(config_.concurrentJobs);
   }
 
   std::string DiscPlugin::Submit(const RegistrationRequest& request, bool automatic)
   {
-    std::unique_ptr<OrthancJob> job(new RegistrationJob(request, config_.outputs, registry_, automatic));
+    std::unique_ptr<OrthancJob> job(new RegistrationJob(request, config_, registry_, events_, automatic));
     const std::string id = OrthancJob::Submit(std::move(job), request.priority);
     LogInfo("job " + id + ": register CBCT " + request.cbct.id + " to CT " + request.ct.id);
     return id;

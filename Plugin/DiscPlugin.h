@@ -31,6 +31,10 @@ namespace disc
     {
       return registry_;
     }
+    const AutomationEvents& GetEvents() const
+    {
+      return events_;
+    }
 
     // Submits a RegistrationJob; returns its Orthanc job identifier.
     std::string Submit(const RegistrationRequest& request, bool automatic);
@@ -43,6 +47,7 @@ namespace disc
     Configuration config_;
     OrthancStore store_;
     ResultRegistry registry_;
+    AutomationEvents events_;
     AutoTrigger trigger_;
   };
 

@@ -2,6 +2,7 @@
 
 #include "Exception.h"
 #include "RegistrationTask.h"
+#include "ResultForwarder.h"
 #include "ResultUploader.h"
 
 #include <chrono>
@@ -120,12 +121,15 @@ namespace disc
     }
   }
 
-  RegistrationJob::RegistrationJob(RegistrationRequest request, const OutputDescriptions& descriptions,
-                                   ResultRegistry& registry, bool automatic) :
+  RegistrationJob::RegistrationJob(RegistrationRequest request, const Configuration& config, ResultRegistry& registry,
+                                   AutomationEvents& events, bool automatic) :
     OrthancJob(kJobType),
     request_(std::move(request)),
-    descriptions_(descriptions),
+    descriptions_(config.outputs),
+    regGridSpacingMm_(config.regGridSpacingMm),
+    forwardTo_(config.forwardTo),
     registry_(registry),
+    events_(events),
     automatic_(automatic)
   {
     UpdateContent(BaseContent());
@@ -255,6 +259,10 @@ namespace disc
       if (engine == nullptr || engine->GetKind() != ErrorKind::Cancelled)
       {
         LogError("registration of CBCT " + request_.cbct.id + " to CT " + request_.ct.id + " failed: " + e.what());
+        if (automatic_)
+        {
+          events_.Record("failed", request_.cbct.id, "registration to CT " + request_.ct.id + " failed: " + e.what());
+        }
       }
       Finish(State::Failed);
     }
@@ -272,6 +280,7 @@ namespace disc
     RegistrationTaskInput input;
     input.parameters = request_.parameters;
     input.descriptions = descriptions_;
+    input.regGridSpacingMm = regGridSpacingMm_;
     const size_t total = request_.ct.instances.size() + request_.cbct.instances.size() + 1;
     size_t done = 0;
     auto download = [&](const std::string& instanceId)
@@ -328,6 +337,18 @@ namespace disc
     content["Metrics"] = output.metrics;
     content["Device"] = output.device;
     content["Seconds"] = output.seconds;
+    if (!forwardTo_.empty())
+    {
+      Report(1 - kUploadShare / 2, "forwarding the results to " + forwardTo_);
+      content["Forward"] = ForwardResults(forwardTo_, stored, cancel_);
+      if (!content["Forward"]["Success"].asBool())
+      {
+        const std::string reason = "results of CBCT " + request_.cbct.id + " not forwarded to " + forwardTo_ + ": " +
+                                   content["Forward"]["Error"].asString();
+        LogWarning(reason);
+        events_.Record("failed", request_.cbct.id, reason);
+      }
+    }
     content["Stage"] = "done";
 
     Json::Value record = content;

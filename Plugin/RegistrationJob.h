@@ -6,7 +6,9 @@
 //
 // Progress: downloading the series, then the task (rigid stage, each demons level), then the
 // upload. Content while running: CT, CBCT, Parameters, Stage; on success the job's results
-// (see ResultContent); on failure "Error" (the reason) and "ErrorKind".
+// (see ResultContent), with "Forward" when "ForwardTo" is set (ResultForwarder.h); on failure
+// "Error" (the reason) and "ErrorKind".
+#include "AutomationEvents.h"
 #include "Configuration.h"
 #include "OrthancJob.h"
 #include "RegistrationRequest.h"
@@ -22,8 +24,10 @@ namespace disc
   class RegistrationJob : public OrthancJob
   {
   public:
-    RegistrationJob(RegistrationRequest request, const OutputDescriptions& descriptions,
-                    ResultRegistry& registry, bool automatic);
+    // `config` gives the outputs' descriptions, the REG grid and the peer to forward to; a
+    // failed automatic job is recorded in `events`.
+    RegistrationJob(RegistrationRequest request, const Configuration& config, ResultRegistry& registry,
+                    AutomationEvents& events, bool automatic);
     ~RegistrationJob() override;
 
     // How many registrations run at once; more jobs wait (cancellable) for a slot.
@@ -55,7 +59,10 @@ namespace disc
 
     const RegistrationRequest request_;
     const OutputDescriptions descriptions_;
+    const double regGridSpacingMm_;
+    const std::string forwardTo_;
     ResultRegistry& registry_;
+    AutomationEvents& events_;
     const bool automatic_;
 
     std::thread worker_;

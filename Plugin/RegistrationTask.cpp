@@ -7,6 +7,7 @@
 #include "RtStructReader.h"
 #include "RtStructWriter.h"
 #include "SeriesReader.h"
+#include "FieldOfView.h"
 #include "contours/StructurePropagation.h"
 #include "itk/CtCbctPipeline.h"
 
@@ -20,10 +21,11 @@ namespace disc
 {
   namespace
   {
-    // Series numbers of the outputs, high enough to sort after the clinical series.
-    const int kRegistrationSeriesNumber = 9001;
-    const int kCorrectedSeriesNumber = 9002;
-    const int kStructureSetSeriesNumber = 9003;
+    // Series numbers of the outputs: these bases plus the CBCT's series number modulo 1000
+    // (DerivedSeriesNumber), so each fraction's outputs differ and sort after the clinical series.
+    const int kRegistrationSeriesBase = 91000;
+    const int kCorrectedSeriesBase = 92000;
+    const int kStructureSetSeriesBase = 93000;
 
     // Fractions of the task spent before and after the pipeline.
     const double kReadShare = 0.05;
@@ -144,16 +146,14 @@ namespace disc
 
     RegistrationTaskOutput output;
 
-    ImageSeriesOptions corrected;
-    corrected.study = cbct.info.study;
-    corrected.frameOfReferenceUid = cbct.info.frameOfReferenceUid;
-    corrected.seriesNumber = kCorrectedSeriesNumber;
-    corrected.seriesDescription = input.descriptions.correctedCbct;
-    corrected.derived = true;
+    DerivedSeriesOptions corrected;
+    corrected.seriesNumber = DerivedSeriesNumber(kCorrectedSeriesBase, cbct.info.seriesNumber);
+    corrected.seriesDescription = DerivedSeriesDescription(input.descriptions.correctedCbct, cbct.info);
     corrected.derivationDescription = std::string("DISC intensity correction (") + ToString(input.parameters.mode) +
                                       ") of the CBCT against the deformed planning CT";
-    corrected.sourceImages = cbct.info.InstanceReferences();
-    WrittenSeries correctedSeries = WriteImageSeries(result.registration.correctedFixed, corrected);
+    corrected.softwareVersions = DISC_PLUGIN_VERSION;
+    WrittenSeries correctedSeries =
+      WriteDerivedImageSeries(result.registration.correctedFixed, cbct.info, input.cbctFiles, corrected);
     output.correctedSeriesUid = correctedSeries.info.seriesInstanceUid;
     output.correctedCbct = std::move(correctedSeries.instances);
 
@@ -162,28 +162,45 @@ namespace disc
     reg.moving = ct.info;
     reg.cbctToCt = result.rigid.transform;
     reg.field = &result.registration.field;
-    reg.seriesNumber = kRegistrationSeriesNumber;
-    reg.seriesDescription = input.descriptions.registration;
+    reg.gridSpacingMm = input.regGridSpacingMm;
+    reg.seriesNumber = DerivedSeriesNumber(kRegistrationSeriesBase, cbct.info.seriesNumber);
+    reg.seriesDescription = DerivedSeriesDescription(input.descriptions.registration, cbct.info);
     reg.softwareVersions = DISC_PLUGIN_VERSION;
     output.registration = WriteDeformableRegistration(reg);
 
     Json::Value structureMetrics(Json::arrayValue);
     if (structures)
     {
+      // Contours are kept where the CBCT has an image (not on its padding, not beyond its slab).
+      const Mask fieldOfView = EstimateCbctFieldOfView(cbct.image, input.parameters.cbctPaddingValue);
+      PropagationOptions propagation;
+      propagation.imageRegion = &fieldOfView;
       std::vector<Structure> propagated;
+      RtStructOptions options;
       for (const Structure& s : structures->structures)
       {
         CheckCancel(cancel);
-        propagated.push_back(PropagateStructure(s, ct.image.geometry, result.registration.field, result.rigid.transform));
+        PropagationReport kept;
+        propagated.push_back(PropagateStructure(s, ct.image.geometry, result.registration.field, result.rigid.transform,
+                                                propagation, &kept));
+        options.observations.push_back(PropagationObservation(s.name, kept.ShareKept()));
         Json::Value m(Json::objectValue);
         m["Name"] = s.name;
         m["ContoursOnCT"] = static_cast<Json::UInt64>(s.contours.size());
         m["ContoursOnCBCT"] = static_cast<Json::UInt64>(propagated.back().contours.size());
+        m["ShareOfVolumeInFieldOfView"] = kept.ShareKept();
+        m["Observation"] = options.observations.back().label;
         structureMetrics.append(m);
+        if (options.observations.back().label != "PROPAGATED" && log)
+        {
+          log(LogLevel::Warning, "structure " + s.name + " cut at the CBCT's field of view: " +
+                                   options.observations.back().label);
+        }
       }
-      RtStructOptions options;
-      options.seriesNumber = kStructureSetSeriesNumber;
-      options.seriesDescription = input.descriptions.structureSet;
+      options.seriesNumber = DerivedSeriesNumber(kStructureSetSeriesBase, cbct.info.seriesNumber);
+      options.seriesDescription = DerivedSeriesDescription(input.descriptions.structureSet, cbct.info);
+      options.description = PropagatedSetDescription(structures->label, cbct.info);
+      options.predecessorSopInstanceUid = structures->sopInstanceUid;
       output.structureSet = WriteRtStruct(propagated, cbct.info, cbct.image.geometry, options);
     }
 

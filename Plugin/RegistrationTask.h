@@ -7,6 +7,7 @@
 #include "DicomTypes.h"
 #include "Log.h"
 #include "Params.h"
+#include "RegGrid.h"
 
 #include <json/value.h>
 
@@ -25,6 +26,7 @@ namespace disc
     std::optional<std::string> structureSetFile;  // RTSTRUCT on the CT
     RegistrationParams parameters;
     OutputDescriptions descriptions;
+    double regGridSpacingMm = kDefaultVectorGridSpacingMm;  // "RegGridSpacing"
   };
 
   struct RegistrationTaskOutput

@@ -112,6 +112,8 @@ namespace disc
     status["ConcurrentJobs"] = config.concurrentJobs;
     status["Queue"] = QueueStatus();
     status["Registrations"] = static_cast<Json::UInt64>(GetPlugin().GetRegistry().Size());
+    // Skipped and failed automatic registrations and deliveries, newest first (AutomationEvents.h).
+    status["Events"] = plugin.GetEvents().ToJson();
     AnswerJson(request.output, status);
   }
 

@@ -10,6 +10,7 @@ add_library(disc_contours STATIC
   ContourExtraction.cpp
   LabelWarp.cpp
   StructurePropagation.cpp
+  RegionClipping.cpp
 )
 target_include_directories(disc_contours PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(disc_contours SYSTEM PRIVATE ${ITK_INCLUDE_DIRS})

@@ -2,6 +2,7 @@
 
 #include "ContourExtraction.h"
 #include "ContourRasterizer.h"
+#include "RegionClipping.h"
 
 #include <algorithm>
 #include <cmath>
@@ -45,8 +46,9 @@ namespace disc
 
   Structure PropagateStructure(const Structure& ctStructure, const Geometry& ctGrid,
                                const DisplacementField& field, const RigidTransform& cbctToCt,
-                               const PropagationOptions& options)
+                               const PropagationOptions& options, PropagationReport* report)
   {
+    PropagationReport counts;
     Structure propagated = ctStructure;
     propagated.generationAlgorithm = "AUTOMATIC";
     propagated.contours.clear();
@@ -58,13 +60,30 @@ namespace disc
         polygons.push_back(contour);
       }
     }
-    if (polygons.empty())
+    if (!polygons.empty())
     {
-      return propagated;
+      const Mask ctLabel = RasterizeContours(polygons, StructureGrid(polygons, ctGrid));
+      Mask cbctLabel = WarpLabel(ctLabel, field, cbctToCt, options.method);
+      if (options.imageRegion != nullptr)
+      {
+        const ClipCount clipped = ClipLabel(cbctLabel, ErodeInPlane(*options.imageRegion));
+        counts.voxelsPropagated = clipped.before;
+        counts.voxelsKept = clipped.after;
+      }
+      else
+      {
+        for (uint8_t v : cbctLabel.voxels)
+        {
+          counts.voxelsPropagated += v != 0;
+        }
+        counts.voxelsKept = counts.voxelsPropagated;
+      }
+      propagated.contours = ExtractContours(cbctLabel, 1, options.minimumAreaMm2);
     }
-    const Mask ctLabel = RasterizeContours(polygons, StructureGrid(polygons, ctGrid));
-    const Mask cbctLabel = WarpLabel(ctLabel, field, cbctToCt, options.method);
-    propagated.contours = ExtractContours(cbctLabel, 1, options.minimumAreaMm2);
+    if (report != nullptr)
+    {
+      *report = counts;
+    }
     return propagated;
   }
 }

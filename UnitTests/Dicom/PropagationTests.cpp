@@ -4,6 +4,7 @@
 #include "ContourExtraction.h"
 #include "ContourRasterizer.h"
 #include "LabelWarp.h"
+#include "RegionClipping.h"
 #include "StructurePropagation.h"
 
 #include <gtest/gtest.h>
@@ -224,5 +225,79 @@ namespace disc
     const Structure moved =
         PropagateStructure(structure, CtGrid(), Uniform(CbctGrid(), {{0, 0, 0}}), Translation({{0, 0, 200}}));
     EXPECT_TRUE(moved.contours.empty());
+  }
+
+  TEST(StructurePropagation, IsClippedToTheCbctFieldOfView)
+  {
+    // A CBCT that reconstructed a cylinder of radius 10 mm about the z axis, on slices z <= 8 mm
+    // only; a ball of radius 9 mm centred 6 mm off the axis reaches beyond both.
+    const Geometry cbct = CbctGrid();
+    Mask fov(cbct, 0);
+    for (int k = 0; k < cbct.size[2]; k++)
+    {
+      for (int j = 0; j < cbct.size[1]; j++)
+      {
+        for (int i = 0; i < cbct.size[0]; i++)
+        {
+          const Vec3 p = cbct.IndexToPoint({{double(i), double(j), double(k)}});
+          fov.At(i, j, k) = std::hypot(p[0], p[1]) <= 10 && p[2] <= 8 ? 1 : 0;
+        }
+      }
+    }
+    Structure structure;
+    structure.name = "Lung";
+    structure.contours = ExtractContours(Ball(CtGrid(), {{6, 0, 2}}, 9));
+    const DisplacementField identity = Uniform(cbct, {{0, 0, 0}});
+
+    PropagationReport unclipped;
+    const Structure whole = PropagateStructure(structure, CtGrid(), identity, RigidTransform(), PropagationOptions(),
+                                               &unclipped);
+    EXPECT_EQ(unclipped.voxelsPropagated, unclipped.voxelsKept);
+    EXPECT_GT(ShareOfPointsOutside(whole.contours, fov), 0.2);
+
+    PropagationOptions options;
+    options.imageRegion = &fov;
+    PropagationReport report;
+    const Structure clipped = PropagateStructure(structure, CtGrid(), identity, RigidTransform(), options, &report);
+    ASSERT_FALSE(clipped.contours.empty());
+    EXPECT_LE(ShareOfPointsOutside(clipped.contours, fov), 0.02);
+    EXPECT_EQ(unclipped.voxelsPropagated, report.voxelsPropagated);
+    // The kept share is the ball's part inside the cylinder and below 8 mm (less the eroded rim).
+    const Mask ball = Ball(cbct, {{6, 0, 2}}, 9);
+    size_t inside = 0, all = 0;
+    for (size_t p = 0; p < ball.voxels.size(); p++)
+    {
+      all += ball.voxels[p];
+      inside += ball.voxels[p] && fov.voxels[p];
+    }
+    const double expected = static_cast<double>(inside) / static_cast<double>(all);
+    EXPECT_LT(report.ShareKept(), expected + 0.02);
+    EXPECT_GT(report.ShareKept(), expected - 0.12);
+    EXPECT_LT(report.ShareKept(), 0.9);
+    for (const auto& contour : clipped.contours)
+    {
+      for (const auto& p : contour.points)
+      {
+        ASSERT_LE(cbct.PointToIndex(p)[2], cbct.PointToIndex({{0, 0, 8}})[2] + 1e-9);
+      }
+    }
+  }
+
+  TEST(RegionClipping, ErodesInPlaneAndCountsWhatIsCut)
+  {
+    Geometry g;
+    g.size = {{6, 5, 2}};
+    Mask region(g, 1);
+    const Mask eroded = ErodeInPlane(region);
+    EXPECT_EQ(0, eroded.At(0, 2, 0));  // slice border
+    EXPECT_EQ(1, eroded.At(2, 2, 1));
+    EXPECT_EQ(0, eroded.At(5, 4, 1));
+    Mask label(g, 1);
+    const ClipCount count = ClipLabel(label, eroded);
+    EXPECT_EQ(g.VoxelCount(), count.before);
+    EXPECT_EQ(2u * 4 * 3, count.after);
+    PlanarContour contour;
+    contour.points = {{{2, 2, 0}}, {{0, 2, 0}}, {{2, 2, 7}}, {{2.4, 2.6, 1}}};
+    EXPECT_DOUBLE_EQ(0.5, ShareOfPointsOutside({contour}, eroded));  // on the border, beyond the slices
   }
 }

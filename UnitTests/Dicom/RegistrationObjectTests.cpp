@@ -4,12 +4,15 @@
 #include "DicomTestSupport.h"
 #include "Exception.h"
 #include "ImageSeriesWriter.h"
+#include "RegGrid.h"
 #include "RegReader.h"
 #include "RegWriter.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 
 namespace disc
 {
@@ -82,6 +85,7 @@ namespace disc
     input.moving = pair.ct.info;
     input.cbctToCt = TestRigid();
     input.field = &field;
+    input.gridSpacingMm = 0;
     const DicomInstance reg = WriteDeformableRegistration(input);
 
     const DeformableRegistrationContents back = ReadDeformableRegistration(reg.bytes);
@@ -164,7 +168,8 @@ namespace disc
     }
     for (const auto& grid : {MakeRampImage(5, 4, 3, true).geometry, leftHanded})
     {
-      for (int step : {1, 2})
+      // 0: the CBCT grid; 2 mm: coarser in-plane (0.9 and 1.1 mm voxels), the slices (2.5 mm) kept.
+      for (double spacing : {0.0, 2.0})
       {
         const DisplacementField field = TestField(grid);
         DeformableRegistrationInput input;
@@ -172,12 +177,23 @@ namespace disc
         input.moving = pair.ct.info;
         input.cbctToCt = TestRigid();
         input.field = &field;
-        input.gridStep = step;
+        input.gridSpacingMm = spacing;
         const DeformableRegistrationContents back = ReadDeformableRegistration(WriteDeformableRegistration(input).bytes);
         const DisplacementField read = back.EngineField();
-        EXPECT_EQ(step == 1 ? 5 : 3, read.geometry.size[0]);
-        EXPECT_EQ(step == 1 ? 3 : 2, read.geometry.size[2]);
-        // Every node of the written grid is a CBCT voxel centre and carries that voxel's vector.
+        ASSERT_EQ(spacing == 0 ? 5 : 3, read.geometry.size[0]);
+        ASSERT_EQ(spacing == 0 ? 4 : 3, read.geometry.size[1]);
+        ASSERT_EQ(3, read.geometry.size[2]);
+        // The grid spans the CBCT's first and last voxel centres, and every node carries the
+        // field interpolated there.
+        const Vec3 first = grid.PointToIndex(read.geometry.IndexToPoint({{0, 0, 0}}));
+        const Vec3 last = grid.PointToIndex(read.geometry.IndexToPoint(
+          {{read.geometry.size[0] - 1.0, read.geometry.size[1] - 1.0, read.geometry.size[2] - 1.0}}));
+        for (int a = 0; a < 3; a++)
+        {
+          EXPECT_NEAR(std::min(first[a], last[a]), 0.0, 1e-6);
+          EXPECT_NEAR(std::max(first[a], last[a]), grid.size[a] - 1.0, 1e-6);
+          EXPECT_LE(read.geometry.spacing[a], std::max(spacing, grid.spacing[a]) + 1e-9);
+        }
         for (int k = 0; k < read.geometry.size[2]; k++)
         {
           for (int j = 0; j < read.geometry.size[1]; j++)
@@ -185,20 +201,78 @@ namespace disc
             for (int i = 0; i < read.geometry.size[0]; i++)
             {
               const Vec3 index = grid.PointToIndex(read.geometry.IndexToPoint({{double(i), double(j), double(k)}}));
-              const int ci = static_cast<int>(std::lround(index[0]));
-              const int cj = static_cast<int>(std::lround(index[1]));
-              const int ck = static_cast<int>(std::lround(index[2]));
-              ASSERT_NEAR(ck, index[2], 1e-6);
-              const Vec3 expected = field.LpsAt(grid.Index(ci, cj, ck));
+              const Vec3 expected = SampleField(field, index);
               const Vec3 actual = read.LpsAt(read.geometry.Index(i, j, k));
               for (int a = 0; a < 3; a++)
               {
-                ASSERT_NEAR(expected[a], actual[a], 1e-5) << "step " << step << " node " << i << "," << j << "," << k;
+                ASSERT_NEAR(expected[a], actual[a], 1e-5) << "spacing " << spacing << " node " << i << "," << j << "," << k;
               }
             }
           }
         }
       }
+    }
+  }
+
+  TEST(RegistrationObject, CoarseGridOfALinearFieldIsExact)
+  {
+    // Trilinear interpolation reproduces a linear field: the coarse grid loses nothing of it,
+    // while a wavy field loses more the coarser the grid.
+    Geometry grid = MakeRampImage(40, 30, 12).geometry;
+    DisplacementField linear(grid);
+    DisplacementField wavy(grid);
+    for (size_t p = 0; p < grid.VoxelCount(); p++)
+    {
+      const double i = static_cast<double>(p % grid.size[0]);
+      const double j = static_cast<double>((p / grid.size[0]) % grid.size[1]);
+      linear.axis[0][p] = static_cast<float>(0.1 * i - 0.05 * j);
+      linear.axis[2][p] = static_cast<float>(0.02 * j + 1);
+      wavy.axis[1][p] = static_cast<float>(std::sin(i / 2.5));
+    }
+    EXPECT_LT(MeasureInterpolationError(linear, ResampleField(linear, CoarseVectorGrid(grid, 5))).max, 1e-5);
+    const InterpolationError fine = MeasureInterpolationError(wavy, ResampleField(wavy, CoarseVectorGrid(grid, 2)));
+    const InterpolationError coarse = MeasureInterpolationError(wavy, ResampleField(wavy, CoarseVectorGrid(grid, 5)));
+    EXPECT_GT(fine.mean, 0);
+    EXPECT_GT(coarse.mean, 2 * fine.mean);
+    EXPECT_LE(coarse.p95, coarse.max);
+    EXPECT_LE(coarse.mean, coarse.p95);
+    EXPECT_EQ(grid.VoxelCount(), coarse.voxels);
+  }
+
+  TEST(RegistrationObject, OneItemPerSourceFrameWhenCtAndCbctShareTheirFrame)
+  {
+    Pair pair = TestPair();
+    pair.cbct.info.frameOfReferenceUid = pair.ct.info.frameOfReferenceUid;
+    const DisplacementField field = TestField(MakeRampImage(5, 4, 3, true).geometry);
+    for (bool shared : {false, true})
+    {
+      DeformableRegistrationInput input;
+      input.fixed = pair.cbct.info;
+      if (!shared)
+      {
+        input.fixed.frameOfReferenceUid = TestPair().cbct.info.frameOfReferenceUid;
+      }
+      input.moving = pair.ct.info;
+      input.cbctToCt = TestRigid();
+      input.field = &field;
+      const DicomInstance reg = WriteDeformableRegistration(input);
+      auto file = Parse(reg.bytes);
+      DcmSequenceOfItems* items = nullptr;
+      ASSERT_TRUE(file->getDataset()->findAndGetSequence(DCM_DeformableRegistrationSequence, items).good());
+      ASSERT_EQ(shared ? 1u : 2u, items->card());
+      std::set<std::string> frames;
+      for (unsigned long n = 0; n < items->card(); n++)
+      {
+        frames.insert(GetString(*items->getItem(n), DCM_SourceFrameOfReferenceUID));
+      }
+      EXPECT_EQ(items->card(), frames.size()) << "one item per Source Frame of Reference UID";
+      // The item of the CT names the CT images and carries the grid.
+      DcmItem* ctItem = items->getItem(items->card() - 1);
+      EXPECT_EQ(pair.ct.info.frameOfReferenceUid, GetString(*ctItem, DCM_SourceFrameOfReferenceUID));
+      EXPECT_EQ(pair.ct.info.sopInstanceUids.size(), GetReferences(*ctItem, DCM_ReferencedImageSequence).size());
+      DcmItem* gridItem = nullptr;
+      EXPECT_TRUE(ctItem->findAndGetSequenceItem(DCM_DeformableRegistrationGridSequence, gridItem, 0).good());
+      ExpectValidDicom(reg.bytes, shared ? "reg-shared-frame" : "reg-two-frames");
     }
   }
 
@@ -244,6 +318,12 @@ namespace disc
     EXPECT_THROW(WriteDeformableRegistration(input), Exception);
     const DisplacementField wrong(MakeRampImage(5, 4, 7).geometry);
     input.field = &wrong;
+    EXPECT_THROW(WriteDeformableRegistration(input), Exception);
+    const DisplacementField right(MakeRampImage(5, 4, 3, true).geometry);
+    input.field = &right;
+    input.gridSpacingMm = -1;
+    EXPECT_THROW(WriteDeformableRegistration(input), Exception);
+    input.gridSpacingMm = NAN;
     EXPECT_THROW(WriteDeformableRegistration(input), Exception);
   }
 }

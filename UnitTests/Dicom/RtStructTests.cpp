@@ -175,4 +175,54 @@ namespace disc
     EXPECT_THROW(ReadRtStruct(ct.instances[0].bytes), Exception);
     EXPECT_THROW(WriteRtStruct({}, ct.info, MakeRampImage(4, 4, 2).geometry, RtStructOptions()), Exception);
   }
+
+  TEST(RtStruct, APropagatedSetIsUnapprovedNamesItsSourceAndFlagsClippedRois)
+  {
+    const Image image = MakeRampImage(14, 12, 5, true);
+    ImageSeriesOptions imageOptions;
+    imageOptions.study = TestPatient();
+    imageOptions.seriesDescription = "CBCT fx2";
+    imageOptions.seriesNumber = 5;
+    const WrittenSeries cbct = WriteImageSeries(image, imageOptions);
+    const std::vector<Structure> structures = TestStructures(image.geometry);
+    RtStructOptions options;
+    options.predecessorSopInstanceUid = "1.2.3.4.5";
+    options.description = PropagatedSetDescription("PLAN", cbct.info);
+    options.observations = {PropagationObservation("External", 1.0), PropagationObservation("Parotid_L", 0.623),
+                            PropagationObservation("Not drawn", 1.0)};
+    const DicomInstance rtstruct = WriteRtStruct(structures, cbct.info, image.geometry, options);
+
+    auto file = Parse(rtstruct.bytes);
+    DcmDataset& data = *file->getDataset();
+    EXPECT_EQ("UNAPPROVED", GetString(data, DCM_ApprovalStatus));
+    EXPECT_FALSE(data.tagExists(DCM_ReviewDate));
+    EXPECT_EQ("DISC PROPAGATED", GetString(data, DCM_StructureSetLabel));
+    const std::string description = GetString(data, DCM_StructureSetDescription);
+    EXPECT_NE(std::string::npos, description.find("'PLAN'"));
+    EXPECT_NE(std::string::npos, description.find("CBCT fx2"));
+    EXPECT_NE(std::string::npos, description.find("UNAPPROVED"));
+    const std::vector<InstanceReference> predecessor = GetReferences(data, DCM_PredecessorStructureSetSequence);
+    ASSERT_EQ(1u, predecessor.size());
+    EXPECT_EQ("1.2.3.4.5", predecessor[0].sopInstanceUid);
+    EXPECT_EQ(std::string(UID_RTStructureSetStorage), predecessor[0].sopClassUid);
+    DcmItem* observation = nullptr;
+    ASSERT_TRUE(data.findAndGetSequenceItem(DCM_RTROIObservationsSequence, observation, 0).good());
+    EXPECT_EQ("PROPAGATED", GetString(*observation, DCM_ROIObservationLabel));
+    ASSERT_TRUE(data.findAndGetSequenceItem(DCM_RTROIObservationsSequence, observation, 1).good());
+    EXPECT_EQ("CLIPPED 62%", GetString(*observation, DCM_ROIObservationLabel));
+    EXPECT_NE(std::string::npos, GetString(*observation, DCM_ROIObservationDescription).find("Parotid_L"));
+    EXPECT_NE(std::string::npos, GetString(*observation, DCM_ROIObservationDescription).find("62%"));
+    // ROI names stay as planned, so that a reviewer and a planning system find them.
+    EXPECT_EQ("Parotid_L", ReadRtStruct(rtstruct.bytes).structures[1].name);
+    ExpectValidDicom(rtstruct.bytes, "rtstruct-propagated");
+
+    options.approvalStatus = "APPROVED";
+    auto approved = Parse(WriteRtStruct(structures, cbct.info, image.geometry, options).bytes);
+    EXPECT_TRUE(approved->getDataset()->tagExists(DCM_ReviewDate));
+    options.approvalStatus = "MAYBE";
+    EXPECT_THROW(WriteRtStruct(structures, cbct.info, image.geometry, options), Exception);
+    options.approvalStatus = "UNAPPROVED";
+    options.observations.pop_back();
+    EXPECT_THROW(WriteRtStruct(structures, cbct.info, image.geometry, options), Exception);
+  }
 }

@@ -8,3 +8,12 @@ target_compile_options(disc_synthetic_study PRIVATE -Wall -Wextra)
 
 add_executable(disc-integration-case IntegrationCase.cpp)
 target_link_libraries(disc-integration-case PRIVATE disc_synthetic_study)
+
+# Measurements of the outputs (REG grid error and size, structure clipping) and the REG case of
+# the independent reader in run_integration.py.
+if(TARGET disc_testbed AND TARGET disc_itk)
+  find_package(jsoncpp CONFIG REQUIRED)
+  add_executable(disc-output-metrics OutputMetrics.cpp)
+  target_link_libraries(disc-output-metrics PRIVATE disc_dicom disc_contours disc_itk disc_testbed disc_core jsoncpp_lib)
+  target_compile_options(disc-output-metrics PRIVATE -Wall -Wextra)
+endif()

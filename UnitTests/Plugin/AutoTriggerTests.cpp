@@ -19,8 +19,11 @@ namespace disc
       AutoTriggerTest() :
         config_(DefaultConfiguration()),
         registry_(nullptr),
-        trigger_(store_, config_, registry_, [this](const RegistrationRequest& r) { Submitted(r); },
-                 [](const std::string&) {})
+        trigger_(store_, config_, registry_, events_, [this](const RegistrationRequest& r) { Submitted(r); },
+                 [this](LogLevel level, const std::string& message) {
+                   std::lock_guard<std::mutex> lock(mutex_);
+                   (level == LogLevel::Warning ? warnings_ : infos_).push_back(message);
+                 })
       {
         store_.AddSeries("ct", "p1", "CT", "Planning", "Philips", "20240101000000");
         store_.AddSeries("cbct", "p1", "CT", "CBCT fx1", "Varian Medical Systems", "20240201000000");
@@ -41,6 +44,9 @@ namespace disc
       FakeStore store_;
       Configuration config_;
       ResultRegistry registry_;
+      AutomationEvents events_;
+      std::vector<std::string> warnings_;
+      std::vector<std::string> infos_;
       std::mutex mutex_;
       std::condition_variable changed_;
       std::vector<RegistrationRequest> submitted_;
@@ -80,6 +86,42 @@ namespace disc
     EXPECT_NE(std::string::npos, trigger_.Process("corrected").find("DISC output"));
     EXPECT_NE(std::string::npos, trigger_.Process("cbct-alone").find("no planning CT"));
     EXPECT_NE(std::string::npos, trigger_.Process("deleted").find("gone"));
+    EXPECT_TRUE(submitted_.empty());
+  }
+
+  TEST_F(AutoTriggerTest, EverySkipIsAWarningAndAnEventWithItsReason)
+  {
+    trigger_.Process("ct");
+    trigger_.Process("cbct-alone");
+    trigger_.Process("corrected");  // our own output: not a candidate, no event
+    trigger_.Process("cbct");       // submitted: no event
+    trigger_.Process("cbct");       // already registered
+    const Json::Value events = events_.ToJson();
+    ASSERT_EQ(3u, events.size());
+    // Newest first.
+    EXPECT_EQ("cbct", events[0]["Series"].asString());
+    EXPECT_NE(std::string::npos, events[0]["Reason"].asString().find("already registered"));
+    EXPECT_EQ("cbct-alone", events[1]["Series"].asString());
+    EXPECT_NE(std::string::npos, events[1]["Reason"].asString().find("no planning CT"));
+    EXPECT_EQ("ct", events[2]["Series"].asString());
+    EXPECT_NE(std::string::npos, events[2]["Reason"].asString().find("not a CBCT"));
+    for (const Json::Value& event : events)
+    {
+      EXPECT_EQ("skipped", event["Outcome"].asString());
+      EXPECT_EQ(15u, event["Time"].asString().size());
+    }
+    EXPECT_EQ(3u, warnings_.size());
+    EXPECT_EQ(2u, infos_.size());
+  }
+
+  TEST_F(AutoTriggerTest, ACorrectedCbctForwardedByAnotherServerIsNotRegistered)
+  {
+    // Our corrected CBCT keeps the scanner's manufacturer; the registry of this server does not
+    // know it.
+    StoredSeries& forwarded = store_.AddSeries("forwarded", "p1", "CT", "DISC corrected CBCT of CBCT fx1 (series 7)",
+                                               "Varian Medical Systems");
+    forwarded.imageType = "DERIVED\\SECONDARY\\AXIAL";
+    EXPECT_NE(std::string::npos, trigger_.Process("forwarded").find("DISC output"));
     EXPECT_TRUE(submitted_.empty());
   }
 

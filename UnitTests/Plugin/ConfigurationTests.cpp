@@ -52,6 +52,8 @@ namespace disc
     EXPECT_EQ(DeviceChoice::Auto, config.parameters.device);
     EXPECT_FALSE(config.cbct.seriesDescription.source.empty());
     EXPECT_EQ("DISC corrected CBCT", config.outputs.correctedCbct);
+    EXPECT_DOUBLE_EQ(kDefaultVectorGridSpacingMm, config.regGridSpacingMm);
+    EXPECT_TRUE(config.forwardTo.empty());
   }
 
   TEST(Configuration, EveryKeyIsRead)
@@ -61,6 +63,7 @@ namespace disc
       "CbctRules": {"SeriesDescription": "^daily", "Manufacturer": "", "StationName": "LINAC1", "ImageType": "CONE"},
       "PlanningCtRules": {"SeriesDescription": "plan", "PreferStructureSetReference": false},
       "OutputSeriesDescriptions": {"Registration": "REG", "CorrectedCBCT": "CBCTc", "RTSTRUCT": "RS"},
+      "RegGridSpacing": 4.5, "ForwardTo": "PACS",
       "Parameters": {"Mode": "demons", "Force": "passive", "Levels": 3, "MaxIterationsPerLevel": 20,
                      "StopEpsilon": 0.001, "StopWindow": 5, "SmoothingSigma": 2.0, "GlobalShift": false,
                      "IntensityDifferenceThreshold": 3.5, "PatchRadius": [2, 2, 1], "FillRadius": 2, "FillH": 80, "HU0": 120, "HU0Floor": 10,
@@ -79,6 +82,8 @@ namespace disc
     EXPECT_EQ("plan", config.planningCt.seriesDescription.source);
     EXPECT_FALSE(config.planningCt.preferStructureSetReference);
     EXPECT_EQ("CBCTc", config.outputs.correctedCbct);
+    EXPECT_DOUBLE_EQ(4.5, config.regGridSpacingMm);
+    EXPECT_EQ("PACS", config.forwardTo);
     const RegistrationParams& p = config.parameters;
     EXPECT_EQ(Mode::Demons, p.mode);
     EXPECT_EQ(ForceType::Passive, p.force);
@@ -116,6 +121,9 @@ namespace disc
     EXPECT_NE(std::string::npos, ErrorOf(R"({"Device": "gpu"})").find("DISC.Device"));
     EXPECT_NE(std::string::npos, ErrorOf(R"({"Parameters": {"Mode": "fast"}})").find("DISC.Parameters"));
     EXPECT_NE(std::string::npos, ErrorOf(R"({"OutputSeriesDescriptions": {"RTSTRUCT": ""}})").find("OutputSeriesDescriptions"));
+    EXPECT_NE(std::string::npos, ErrorOf(R"({"RegGridSpacing": -1})").find("DISC.RegGridSpacing"));
+    EXPECT_NE(std::string::npos, ErrorOf(R"({"RegGridSpacing": "3"})").find("DISC.RegGridSpacing"));
+    EXPECT_NE(std::string::npos, ErrorOf(R"({"ForwardTo": 1})").find("DISC.ForwardTo"));
   }
 
   TEST(Configuration, EngineValidationIsReportedWithTheKey)
@@ -193,6 +201,8 @@ namespace disc
     EXPECT_EQ(defaults.cbct.stationName.source, sample.cbct.stationName.source);
     EXPECT_EQ(defaults.cbct.imageType.source, sample.cbct.imageType.source);
     EXPECT_EQ(defaults.outputs.registration, sample.outputs.registration);
+    EXPECT_DOUBLE_EQ(defaults.regGridSpacingMm, sample.regGridSpacingMm);
+    EXPECT_EQ(defaults.forwardTo, sample.forwardTo);
     EXPECT_EQ(WriteParameters(defaults.parameters), WriteParameters(sample.parameters));
   }
 }

@@ -1,9 +1,12 @@
 // The plugin's DICOM-to-DICOM task on the tiny synthetic study of the integration test.
 #include "RegistrationTask.h"
 
+#include "DicomDataset.h"
 #include "Exception.h"
+#include "RegGrid.h"
 #include "RegReader.h"
 #include "RtStructReader.h"
+#include "SeriesReader.h"
 #include "SyntheticStudy.h"
 #include "contours/ContourRasterizer.h"
 
@@ -13,6 +16,11 @@ namespace disc
 {
   namespace
   {
+    std::string SeriesNumberOf(const std::string& bytes)
+    {
+      return GetString(*ParseDicom(bytes, "output")->getDataset(), DCM_SeriesNumber);
+    }
+
     std::vector<std::string> Bytes(const std::vector<DicomInstance>& instances)
     {
       std::vector<std::string> files;
@@ -38,6 +46,7 @@ namespace disc
         p.rigid.levels = 2;
         p.rigid.iterationsPerLevel = 60;
         p.rigid.samplingFraction = 0.5;
+        input_.regGridSpacingMm = 4.0;
       }
 
       SyntheticStudy study_;
@@ -64,12 +73,29 @@ namespace disc
     EXPECT_FALSE(out.correctedSeriesUid.empty());
     EXPECT_NE(study_.cbct.info.seriesInstanceUid, out.correctedSeriesUid);
 
-    // REG: CBCT frame registered, CT frame as source, the grid is the CBCT's.
+    // REG: CBCT frame registered, CT frame as source, the grid of the configured spacing.
     const DeformableRegistrationContents reg = ReadDeformableRegistration(out.registration.bytes);
     EXPECT_EQ(study_.cbct.info.frameOfReferenceUid, reg.registeredFrameOfReferenceUid);
     EXPECT_EQ(study_.ct.info.frameOfReferenceUid, reg.sourceFrameOfReferenceUid);
-    EXPECT_EQ(study_.cbctGrid.size, reg.grid.size);
-    EXPECT_EQ(3 * study_.cbctGrid.VoxelCount(), reg.vectors.size());
+    const Geometry vectorGrid = CoarseVectorGrid(study_.cbctGrid, 4.0);
+    EXPECT_EQ(vectorGrid.size, reg.grid.size);
+    EXPECT_NE(study_.cbctGrid.size, reg.grid.size);
+    EXPECT_EQ(3 * vectorGrid.VoxelCount(), reg.vectors.size());
+
+    // Every output is numbered and described after the CBCT it comes from.
+    EXPECT_EQ(std::to_string(91000 + study_.cbct.info.seriesNumber % 1000), SeriesNumberOf(out.registration.bytes));
+    EXPECT_EQ(std::to_string(92000 + study_.cbct.info.seriesNumber % 1000), SeriesNumberOf(out.correctedCbct[0].bytes));
+    EXPECT_EQ(std::to_string(93000 + study_.cbct.info.seriesNumber % 1000), SeriesNumberOf(out.structureSet->bytes));
+    EXPECT_EQ("DISC corrected CBCT of " + study_.cbct.info.seriesDescription + " (series " +
+                std::to_string(study_.cbct.info.seriesNumber) + ")",
+              ReadCtSeries(Bytes(out.correctedCbct)).info.seriesDescription);
+
+    // Propagated structures that lie inside the CBCT's field of view are whole.
+    for (const Json::Value& m : out.metrics["Structures"])
+    {
+      EXPECT_GT(m["ShareOfVolumeInFieldOfView"].asDouble(), 0.995) << m["Name"].asString();
+      EXPECT_EQ("PROPAGATED", m["Observation"].asString());
+    }
 
     // RTSTRUCT: each ROI keeps its identity and overlaps the moved structure on the CBCT.
     const StructureSet rt = ReadRtStruct(out.structureSet->bytes);
