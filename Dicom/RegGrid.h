@@ -9,7 +9,7 @@
 namespace disc
 {
   // The default of "RegGridSpacing" (mm), chosen by measurement: see README.md, "The REG".
-  constexpr double kDefaultVectorGridSpacingMm = 3.0;
+  constexpr double kDefaultVectorGridSpacingMm = 4.0;
 
   // Same origin and directions as `fine`; along each axis whose voxel spacing is below
   // `spacingMm`, the fewest nodes whose spacing does not exceed it over the same extent; other

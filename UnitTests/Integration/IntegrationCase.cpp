@@ -2,7 +2,9 @@
 //   make DIR              writes the synthetic study as DICOM files:
 //                           DIR/ct, DIR/cbct, DIR/rtstruct (the study of SyntheticStudy.h),
 //                           DIR/other-patient (a CT of another patient),
-//                           DIR/cbct-broken (a CBCT series with a missing slice)
+//                           DIR/cbct-broken (a CBCT series with a missing slice),
+//                           DIR/cbct-wide (a 512-wide CBCT of a second fraction whose field of
+//                           view cuts a structure) and DIR/cbct-wide.json (that field of view)
 //   dice DIR RTSTRUCT     Dice of each propagated structure (RTSTRUCT file on the CBCT) against
 //                         the known truth on the CBCT grid, one JSON object on stdout
 #include "DicomFiles.h"
@@ -14,6 +16,7 @@
 #include "contours/ContourRasterizer.h"
 
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <string>
 
@@ -49,6 +52,13 @@ namespace
     disc::WrittenSeries written = disc::WriteImageSeries(cbct.image, broken);
     written.instances.erase(written.instances.begin() + 4);
     disc::WriteInstances(written.instances, dir + "/cbct-broken", "broken");
+
+    disc::WriteInstances(disc::MakeWideCbct(study).instances, dir + "/cbct-wide", "wide");
+    std::ofstream(dir + "/cbct-wide.json") << "{\"FieldOfViewRadiusMm\": " << disc::kWideFieldOfViewRadiusMm
+                                           << ", \"FieldOfViewCentre\": [" << disc::kWideFieldOfViewCentre[0] << ", "
+                                           << disc::kWideFieldOfViewCentre[1] << "], \"ShiftMm\": ["
+                                           << study.options.shiftMm[0] << ", " << study.options.shiftMm[1] << ", "
+                                           << study.options.shiftMm[2] << "]}\n";
     std::cout << dir << std::endl;
     return 0;
   }

@@ -1,5 +1,6 @@
 #include "SyntheticStudy.h"
 
+#include "DicomDataset.h"
 #include "RtStructWriter.h"
 #include "contours/ContourExtraction.h"
 
@@ -79,6 +80,31 @@ namespace disc
     {
       return {{p[0] - shift[0], p[1] - shift[1], p[2] - shift[2]}};
     }
+
+    // What a CBCT console writes besides the image: the corrected CBCT must keep it.
+    void AddAcquisitionAttributes(WrittenSeries& series)
+    {
+      for (DicomInstance& instance : series.instances)
+      {
+        auto file = ParseDicom(instance.bytes, "synthetic CBCT slice");
+        DcmDataset& data = *file->getDataset();
+        PutString(data, DCM_PatientPosition, "HFS");
+        PutString(data, DCM_KVP, "125");
+        PutString(data, DCM_AcquisitionDate, "20240201");
+        PutString(data, DCM_AcquisitionTime, "081500");
+        PutString(data, DCM_BodyPartExamined, "ABDOMEN");
+        data.findAndDeleteElement(DCM_Laterality);  // an unpaired body part has none
+        data.putAndInsertString(DcmTag(0x0029, 0x0010, EVR_LO), "ACME CBCT");
+        data.putAndInsertString(DcmTag(0x0029, 0x1001, EVR_LO), "reconstruction kernel 3");
+        instance.bytes = EncodeDicom(*file);
+      }
+    }
+
+    float MovedCbct(const SyntheticStudyOptions& options, const Vec3& p)
+    {
+      const float v = Anatomy(Minus(p, options.shiftMm));
+      return v <= -1000 ? v : options.gain * v + options.offset;
+    }
   }
 
   std::vector<std::string> SyntheticStructureNames()
@@ -150,12 +176,9 @@ namespace disc
     cbct.seriesDescription = "CBCT fx1";
     cbct.manufacturer = "Varian Medical Systems";
     cbct.stationName = "TrueBeam1";
-    const Image cbctImage = Sample(study.cbctGrid, [&](const Vec3& p)
-    {
-      const float v = Anatomy(Minus(p, options.shiftMm));
-      return v <= -1000 ? v : options.gain * v + options.offset;
-    });
+    const Image cbctImage = Sample(study.cbctGrid, [&](const Vec3& p) { return MovedCbct(options, p); });
     study.cbct = WriteImageSeries(cbctImage, cbct);
+    AddAcquisitionAttributes(study.cbct);
 
     const std::vector<std::array<uint8_t, 3>> colours = {{{230, 40, 40}}, {{40, 90, 230}}};
     int number = 1;
@@ -179,5 +202,23 @@ namespace disc
     rt.manufacturer = "Philips";
     study.structureSet = WriteRtStruct(study.structures, study.ct.info, study.ctGrid, rt);
     return study;
+  }
+
+  WrittenSeries MakeWideCbct(const SyntheticStudy& study)
+  {
+    ImageSeriesOptions cbct;
+    cbct.study = study.ct.info.study;
+    cbct.frameOfReferenceUid = study.ct.info.frameOfReferenceUid;
+    cbct.seriesNumber = 3;
+    cbct.seriesDescription = "CBCT fx2";
+    cbct.manufacturer = "Varian Medical Systems";
+    cbct.stationName = "TrueBeam1";
+    const Vec3& c = kWideFieldOfViewCentre;
+    const Image image = Sample(Centred(512, 512, 14, 0.25, 3), [&](const Vec3& p) {
+      return std::hypot(p[0] - c[0], p[1] - c[1]) <= kWideFieldOfViewRadiusMm ? MovedCbct(study.options, p) : -1000.0f;
+    });
+    WrittenSeries written = WriteImageSeries(image, cbct);
+    AddAcquisitionAttributes(written);
+    return written;
   }
 }

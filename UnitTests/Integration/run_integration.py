@@ -3,12 +3,14 @@
 
 Usage: run_integration.py BUILD_DIR
 
-Starts Orthanc on 127.0.0.1:18042 (DICOM 14242) with its own temporary storage, a short
-StableAge and the built plugin; writes the synthetic study with disc-integration-case; sends
-the CT and RTSTRUCT by POST /instances and the CBCT by C-STORE (storescu) so that the
-automatic path runs; then checks jobs, outputs (dciodvfy, Dice against the truth), the REST
-API's answers and errors, cancellation, and that an unusable series fails with nothing written.
-Python standard library only.
+Starts Orthanc on 127.0.0.1:18042 (DICOM 14242; DISC_TEST_HTTP_PORT / DISC_TEST_DICOM_PORT move
+them, a second Orthanc, the DICOM peer the outputs are forwarded to, takes the ports 2 above)
+with its own temporary storage, a short StableAge and the built plugin; writes the synthetic
+study with disc-integration-case; sends the CT and RTSTRUCT by POST /instances and the CBCT by
+C-STORE (storescu) so that the automatic path runs; then checks jobs, outputs (dciodvfy, Dice
+against the truth), the REST API's answers and errors, cancellation, and that an unusable series
+fails with nothing written; outputs_checks.py checks what the outputs are worth downstream.
+Python standard library only; outputs_checks.py runs reg_reader.py with Debian's python3 (pydicom).
 """
 
 import json
@@ -23,8 +25,13 @@ import time
 import urllib.error
 import urllib.request
 
-HTTP_PORT = 18042
-DICOM_PORT = 14242
+import outputs_checks
+
+HTTP_PORT = int(os.environ.get("DISC_TEST_HTTP_PORT", "18042"))
+DICOM_PORT = int(os.environ.get("DISC_TEST_DICOM_PORT", "14242"))
+PEER_HTTP_PORT = HTTP_PORT + 2
+PEER_DICOM_PORT = DICOM_PORT + 2
+PEER = "DISCPEER"
 BASE = "http://127.0.0.1:%d" % HTTP_PORT
 DICE_BOUND = 0.75  # propagated structures must overlap the truth at least this much
 ORTHANC = "/usr/sbin/Orthanc"
@@ -46,10 +53,10 @@ def check(condition, what):
     return condition
 
 
-def request(method, path, body=None):
-    """(status, parsed JSON or raw bytes) of an HTTP request to Orthanc."""
+def request(method, path, body=None, base=None):
+    """(status, parsed JSON or raw bytes) of an HTTP request to Orthanc (`base`: another one)."""
     data = body if isinstance(body, (bytes, type(None))) else json.dumps(body).encode()
-    req = urllib.request.Request(BASE + path, data=data, method=method)
+    req = urllib.request.Request((base or BASE) + path, data=data, method=method)
     try:
         with urllib.request.urlopen(req, timeout=300) as answer:
             status, payload = answer.status, answer.read()
@@ -61,8 +68,8 @@ def request(method, path, body=None):
         return status, payload
 
 
-def get(path):
-    status, value = request("GET", path)
+def get(path, base=None):
+    status, value = request("GET", path, base=base)
     if status != 200:
         raise RuntimeError("GET %s answered %d: %s" % (path, status, value))
     return value
@@ -123,10 +130,12 @@ def write_configuration(work, plugin):
         "ConcurrentJobs": 2,
         "JobsHistorySize": 100,
         "Plugins": [plugin],
+        "DicomModalities": {PEER: [PEER, "127.0.0.1", PEER_DICOM_PORT]},
         "DISC": {
             "AutomaticProcessing": True,
             "Device": "cpu",
             "ConcurrentJobs": 1,
+            "ForwardTo": PEER,
             "Parameters": FAST_PARAMETERS,
         },
     }
@@ -136,7 +145,19 @@ def write_configuration(work, plugin):
     return path
 
 
-def start_orthanc(config, log_path):
+def write_peer_configuration(work):
+    """A plain Orthanc (no plugin) that receives the forwarded outputs by C-STORE."""
+    config = {"Name": PEER, "StorageDirectory": os.path.join(work, "peer-storage"),
+              "IndexDirectory": os.path.join(work, "peer-storage"), "HttpPort": PEER_HTTP_PORT,
+              "DicomPort": PEER_DICOM_PORT, "DicomAet": PEER, "RemoteAccessAllowed": False,
+              "AuthenticationEnabled": False, "Plugins": []}
+    path = os.path.join(work, "peer.json")
+    with open(path, "w") as f:
+        json.dump(config, f, indent=2)
+    return path
+
+
+def start_orthanc(config, log_path, base=None):
     log = open(log_path, "w")
     process = subprocess.Popen([ORTHANC, "--verbose", config], stdout=log, stderr=subprocess.STDOUT)
 
@@ -144,7 +165,7 @@ def start_orthanc(config, log_path):
         if process.poll() is not None:
             raise RuntimeError("Orthanc exited with %d (see %s)" % (process.returncode, log_path))
         try:
-            return get("/system")
+            return get("/system", base)
         except (urllib.error.URLError, ConnectionError, RuntimeError):
             return None
     wait_for(up, 60, "Orthanc to start")
@@ -308,6 +329,7 @@ def test_unusable_series(case, content):
     check(status == 400 and "CBCT series" in answer.get("Message", ""),
           "synchronous request on it answers 400 with the reason (%d)" % status)
     check(instance_count() == count, "still no instance written")
+    return broken[0]["ParentSeries"]
 
 
 def start_endless_job(content):
@@ -353,16 +375,26 @@ def main():
     case = os.path.join(work, "case")
     subprocess.run([tool, "make", case], check=True, capture_output=True)
     test_bad_configuration(work, plugin)
+    api = sys.modules[__name__]
+    outputs_checks.test_reader_on_a_512_wide_grid(api, BUILD, work)
 
+    peer_base = "http://127.0.0.1:%d" % PEER_HTTP_PORT
+    peer = start_orthanc(write_peer_configuration(work), os.path.join(work, "peer.log"), peer_base)
     log = os.path.join(work, "orthanc.log")
     process = start_orthanc(write_configuration(work, plugin), log)
     started = time.time()
     try:
         content = test_automatic(case)
         test_outputs(case, content, work)
+        outputs_checks.test_registration_object(api, case, content, work)
+        outputs_checks.test_corrected_cbct(api, content, work)
+        outputs_checks.test_structure_set(api, content)
+        outputs_checks.test_forward(api, content, lambda path: get(path, peer_base))
         test_rest(content)
         test_bad_requests(case, content)
-        test_unusable_series(case, content)
+        broken_series = test_unusable_series(case, content)
+        outputs_checks.test_events(api, broken_series, log)
+        outputs_checks.test_clipped_structures(api, case, work)
         test_cancel(content)
         print("Stopping Orthanc while a registration runs")
         start_endless_job(content)
@@ -371,6 +403,7 @@ def main():
     finally:
         stopping = time.time()
         stop_orthanc(process)
+        stop_orthanc(peer)
     check(process.returncode == 0, "Orthanc stopped cleanly in %.1f s (exit code %s)"
           % (time.time() - stopping, process.returncode))
 
