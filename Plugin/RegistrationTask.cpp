@@ -1,13 +1,13 @@
 #include "RegistrationTask.h"
 
 #include "Exception.h"
+#include "FieldOfView.h"
 #include "ImageSeriesWriter.h"
 #include "JsonValues.h"
 #include "RegWriter.h"
 #include "RtStructReader.h"
 #include "RtStructWriter.h"
 #include "SeriesReader.h"
-#include "FieldOfView.h"
 #include "contours/StructurePropagation.h"
 #include "itk/CtCbctPipeline.h"
 

@@ -13,6 +13,7 @@ packages=(
   libgtest-dev
   dicom3tools
   python3 curl
+  python3-pydicom python3-numpy  # the integration test's independent REG reader
 )
 
 missing=()

@@ -10,5 +10,5 @@ if [ $# -ne 1 ]; then
 fi
 build=$(cd "$1" && pwd)
 root=$(cd "$(dirname "$0")/../.." && pwd)
-cmake --build "$build" --target OrthancDISC disc-integration-case -j2 >/dev/null
+cmake --build "$build" --target OrthancDISC disc-integration-case disc-output-metrics -j2 >/dev/null
 exec python3 "$root/UnitTests/Integration/run_integration.py" "$build"

@@ -130,15 +130,16 @@ def test_corrected_cbct(api, content, work):
               "dciodvfy: %d errors, %d warnings (source: %d warnings)" % (derived_counts + (source_counts[1],)))
 
 
-def contour_points(rtstruct_tags):
-    """{ROI name: [[x, y, z], ...]} of an RTSTRUCT's simplified tags."""
+def contour_points(api, instance, rtstruct_tags):
+    """{ROI name: [[x, y, z], ...]} of an RTSTRUCT (Contour Data read raw: /tags leaves long values out)."""
     names = {roi["ROINumber"]: roi["ROIName"] for roi in rtstruct_tags["StructureSetROISequence"]}
     points = {}
-    for roi in rtstruct_tags["ROIContourSequence"]:
+    for r, roi in enumerate(rtstruct_tags["ROIContourSequence"]):
         values = []
-        for contour in roi.get("ContourSequence", []):
-            data = [float(v) for v in contour["ContourData"].split("\\")]
-            values += [data[i:i + 3] for i in range(0, len(data), 3)]
+        for c in range(len(roi.get("ContourSequence", []))):
+            status, data = api.request("GET", "/instances/%s/content/3006-0039/%d/3006-0040/%d/3006-0050" % (instance, r, c))
+            numbers = [float(v) for v in data.decode().strip("\x00 ").split("\\")]
+            values += [numbers[i:i + 3] for i in range(0, len(numbers), 3)]
         points[names[roi["ReferencedROINumber"]]] = values
     return points
 
@@ -204,7 +205,7 @@ def test_clipped_structures(api, case, work):
     spacing = columns  # square pixels
     metrics = {m["Name"]: m for m in content["Metrics"]["Structures"]}
     notes = observations(rt)
-    for name, points in contour_points(rt).items():
+    for name, points in contour_points(api, content["RTSTRUCT"], rt).items():
         on_padding = 0
         for p in points:
             # The nearest voxel centre, and whether the CBCT reconstructed it.
