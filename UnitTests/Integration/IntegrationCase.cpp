@@ -3,6 +3,7 @@
 //                           DIR/ct, DIR/cbct, DIR/rtstruct (the study of SyntheticStudy.h),
 //                           DIR/other-patient (a CT of another patient),
 //                           DIR/cbct-broken (a CBCT series with a missing slice),
+//                           DIR/cbct-gap (the same, described as a CBCT),
 //                           DIR/cbct-wide (a 512-wide CBCT of a second fraction whose field of
 //                           view cuts a structure) and DIR/cbct-wide.json (that field of view)
 //   dice DIR RTSTRUCT     Dice of each propagated structure (RTSTRUCT file on the CBCT) against
@@ -52,6 +53,14 @@ namespace
     disc::WrittenSeries written = disc::WriteImageSeries(cbct.image, broken);
     written.instances.erase(written.instances.begin() + 4);
     disc::WriteInstances(written.instances, dir + "/cbct-broken", "broken");
+
+    // The same gap in a series the CBCT rules take for a CBCT: its automatic job fails.
+    broken.seriesNumber = 9;
+    broken.seriesDescription = "CBCT fx9";
+    broken.manufacturer = "Varian Medical Systems";
+    disc::WrittenSeries gap = disc::WriteImageSeries(cbct.image, broken);
+    gap.instances.erase(gap.instances.begin() + 4);
+    disc::WriteInstances(gap.instances, dir + "/cbct-gap", "gap");
 
     disc::WriteInstances(disc::MakeWideCbct(study).instances, dir + "/cbct-wide", "wide");
     std::ofstream(dir + "/cbct-wide.json") << "{\"FieldOfViewRadiusMm\": " << disc::kWideFieldOfViewRadiusMm

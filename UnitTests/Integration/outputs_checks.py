@@ -250,3 +250,23 @@ def test_events(api, broken_series, log_path):
     with open(log_path) as f:
         warnings = [l for l in f if l.startswith("W") and broken_series in l and "not a CBCT" in l]
     api.check(len(warnings) >= 1, "the Orthanc log has a WARNING line for it")
+
+
+def test_failed_automatic_job(api, case, log_path):
+    print("A failed automatic registration is listed with its reason")
+    folder = os.path.join(case, "cbct-gap")
+    uploaded = []
+    for name in sorted(os.listdir(folder)):
+        with open(os.path.join(folder, name), "rb") as f:
+            uploaded.append(api.request("POST", "/instances", f.read())[1])
+    series = uploaded[0]["ParentSeries"]
+    job = api.wait_for(lambda: next((j for j in api.disc_jobs() if j["Content"].get("CBCT") == series), None), 60,
+                       "the automatic job of the CBCT with a gap")
+    job = api.wait_job(job["ID"], 120)
+    api.check(job["State"] == "Failure", "its job failed (%s)" % job["Content"].get("Error", "")[:80])
+    events = [e for e in api.get("/disc/status")["Events"] if e["Series"] == series]
+    api.check(events and events[0]["Outcome"] == "failed" and "missing slice" in events[0]["Reason"],
+              "/disc/status lists it as failed: %s" % (events[0]["Reason"][:100] if events else "nothing"))
+    with open(log_path) as f:
+        errors = [l for l in f if l.startswith("E") and series in l and "failed" in l]
+    api.check(len(errors) >= 1, "the Orthanc log has an ERROR line for it")

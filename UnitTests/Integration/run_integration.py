@@ -395,6 +395,7 @@ def main():
         broken_series = test_unusable_series(case, content)
         outputs_checks.test_events(api, broken_series, log)
         outputs_checks.test_clipped_structures(api, case, work)
+        outputs_checks.test_failed_automatic_job(api, case, log)
         test_cancel(content)
         print("Stopping Orthanc while a registration runs")
         start_endless_job(content)
