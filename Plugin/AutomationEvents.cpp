@@ -4,23 +4,20 @@
 
 namespace disc
 {
-  namespace
+  std::string UtcTimestamp()
   {
-    std::string UtcNow()
-    {
-      const std::time_t now = std::time(nullptr);
-      std::tm utc{};
-      gmtime_r(&now, &utc);
-      char text[32];
-      std::strftime(text, sizeof(text), "%Y%m%dT%H%M%S", &utc);
-      return text;
-    }
+    const std::time_t now = std::time(nullptr);
+    std::tm utc{};
+    gmtime_r(&now, &utc);
+    char text[32];
+    std::strftime(text, sizeof(text), "%Y%m%dT%H%M%S", &utc);
+    return text;
   }
 
   void AutomationEvents::Record(const std::string& outcome, const std::string& seriesId, const std::string& reason)
   {
     Json::Value event(Json::objectValue);
-    event["Time"] = UtcNow();
+    event["Time"] = UtcTimestamp();
     event["Outcome"] = outcome;
     event["Series"] = seriesId;
     event["Reason"] = reason;

@@ -11,6 +11,9 @@
 
 namespace disc
 {
+  // The current UTC time as YYYYMMDDTHHMMSS (the "Time" of events and of registry records).
+  std::string UtcTimestamp();
+
   class AutomationEvents
   {
   public:

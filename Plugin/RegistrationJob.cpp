@@ -6,7 +6,6 @@
 #include "ResultUploader.h"
 
 #include <chrono>
-#include <ctime>
 
 namespace disc
 {
@@ -84,16 +83,6 @@ namespace disc
         slots_.Release();
       }
     };
-
-    std::string UtcNow()
-    {
-      const std::time_t now = std::time(nullptr);
-      std::tm utc{};
-      gmtime_r(&now, &utc);
-      char text[32];
-      std::strftime(text, sizeof(text), "%Y%m%dT%H%M%S", &utc);
-      return text;
-    }
 
     const char* KindName(ErrorKind kind)
     {
@@ -352,7 +341,7 @@ namespace disc
     content["Stage"] = "done";
 
     Json::Value record = content;
-    record["Time"] = UtcNow();
+    record["Time"] = UtcTimestamp();
     registry_.Add(record);
 
     UpdateContent(content);
