@@ -14,7 +14,9 @@ add_library(disc_dicom STATIC
   RegReader.cpp
   RtStructReader.cpp
   RtStructWriter.cpp
+  CaseReading.cpp
+  CaseWriting.cpp
 )
 target_include_directories(disc_dicom PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(disc_dicom PUBLIC disc_core PRIVATE DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::ofstd)
+target_link_libraries(disc_dicom PUBLIC disc_pipeline disc_core PRIVATE DCMTK::dcmdata DCMTK::dcmjpeg DCMTK::dcmjpls DCMTK::ofstd)
 target_compile_options(disc_dicom PRIVATE -Wall -Wextra)

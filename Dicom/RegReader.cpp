@@ -59,27 +59,6 @@ namespace disc
       return l;
     }
 
-    Mat3 Inverse(const Mat3& m)
-    {
-      const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                         m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-      if (std::abs(det) < 1e-12)
-      {
-        throw Exception(ErrorKind::BadInput, kWhat + ": the pre-deformation matrix is singular");
-      }
-      Mat3 inv{};
-      for (int r = 0; r < 3; r++)
-      {
-        for (int c = 0; c < 3; c++)
-        {
-          // Adjugate: cofactor of (c, r).
-          const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
-          inv[r][c] = (m[r1][c1] * m[r2][c2] - m[r1][c2] * m[r2][c1]) / det;
-        }
-      }
-      return inv;
-    }
   }
 
   RigidTransform DeformableRegistrationContents::RegisteredToSource() const
@@ -109,7 +88,12 @@ namespace disc
   DisplacementField DeformableRegistrationContents::EngineField() const
   {
     DisplacementField field(grid);
-    const Mat3 inverse = Inverse(Linear(preDeformation));
+    const std::optional<Mat3> inverted = Inverse(Linear(preDeformation));
+    if (!inverted)
+    {
+      throw Exception(ErrorKind::BadInput, kWhat + ": the pre-deformation matrix is singular");
+    }
+    const Mat3& inverse = *inverted;
     for (size_t p = 0; p < grid.VoxelCount(); p++)
     {
       Vec3 u{};

@@ -2,7 +2,7 @@
 // Reads back a Deformable Spatial Registration (see RegWriter.h for the direction semantics).
 #include "DicomTypes.h"
 #include "Volume.h"
-#include "itk/RigidTransform.h"
+#include "RigidTransform.h"
 
 #include <string>
 #include <vector>

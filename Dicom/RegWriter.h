@@ -16,7 +16,7 @@
 // slices). Both series are also listed in the Common Instance Reference module.
 #include "DicomTypes.h"
 #include "Volume.h"
-#include "itk/RigidTransform.h"
+#include "RigidTransform.h"
 
 #include <string>
 

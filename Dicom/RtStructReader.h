@@ -1,7 +1,7 @@
 #pragma once
 // RTSTRUCT -> structures (ROI identity and closed planar contours) with DCMTK.
 #include "DicomTypes.h"
-#include "contours/Structure.h"
+#include "Structure.h"
 
 #include <string>
 #include <vector>

@@ -4,7 +4,7 @@
 // of Reference / RT Referenced Study / Series sequences name the series and all its instances.
 #include "DicomTypes.h"
 #include "Volume.h"
-#include "contours/Structure.h"
+#include "Structure.h"
 
 #include <string>
 #include <vector>

@@ -1,14 +1,19 @@
 # disc_core: the numeric engine, C++17 standard library only (builds on the GPU machine).
 add_library(disc_core STATIC
   Geometry.cpp
+  RigidTransform.cpp
+  IndexBox.cpp
+  ImageStatistics.cpp
+  MaskErosion.cpp
   Params.cpp
+  ParamTable.cpp
+  RunContext.cpp
   Pyramid.cpp
   GaussianKernel.cpp
   FieldOfView.cpp
   StoppingRule.cpp
   Registration.cpp
   CpuFallback.cpp
-  backends/BackendFactory.cpp
   backends/IBackend.cpp
   backends/cpu/CpuBackend.cpp
   backends/cpu/CpuIntensityCorrection.cpp
@@ -24,14 +29,20 @@ if(OpenMP_CXX_FOUND)
 endif()
 target_compile_options(disc_core PRIVATE -Wall -Wextra)
 
+# disc_backends: the choice between the CPU back end and the CUDA twin, so that disc_core
+# never depends on CUDA and disc_cuda depends on disc_core only.
+add_library(disc_backends STATIC backends/BackendFactory.cpp)
+target_link_libraries(disc_backends PUBLIC disc_core)
+target_compile_options(disc_backends PRIVATE -Wall -Wextra)
 if(DISC_WITH_CUDA)
   add_subdirectory(backends/cuda)
-  target_compile_definitions(disc_core PUBLIC DISC_HAS_CUDA=1)
-  target_link_libraries(disc_core PUBLIC disc_cuda)
+  target_compile_definitions(disc_backends PRIVATE DISC_HAS_CUDA=1)
+  target_link_libraries(disc_backends PRIVATE disc_cuda)
 endif()
 
 if(DISC_WITH_ITK)
   add_subdirectory(itk)
   add_subdirectory(contours)
   add_subdirectory(json)
+  add_subdirectory(pipeline)
 endif()

@@ -5,31 +5,21 @@
 namespace disc
 {
   RegistrationResult RegisterWithCpuFallback(const RegistrationParams& params, IBackend& backend,
-                                             const RegistrationInputs& inputs,
-                                             const LogSink& log, const RegistrationSetup& setup)
+                                             const RegistrationInputs& inputs, const RunContext& context)
   {
-    auto registerOn = [&](IBackend& on) {
-      DeformableRegistration registration(params, on);
-      setup(registration);
-      return registration.Run(inputs);
-    };
     try
     {
-      return registerOn(backend);
+      return DeformableRegistration(params, backend).Run(inputs, context);
     }
     catch (const Exception& e)
     {
-      if (params.device != DeviceChoice::Auto || e.GetKind() != ErrorKind::Device ||
-          backend.Name() == "cpu")
+      if (params.device != DeviceChoice::Auto || e.GetKind() != ErrorKind::Device || backend.Name() == "cpu")
       {
         throw;
       }
-      if (log)
-      {
-        log(LogLevel::Warning, std::string("the ") + backend.Name() +
-                                 " back end failed (" + e.what() + "); registering on the CPU");
-      }
+      context.Log(LogLevel::Warning, std::string("the ") + backend.Name() + " back end failed (" + e.what() +
+                                       "); registering on the CPU");
     }
-    return registerOn(*CreateCpuBackend());
+    return DeformableRegistration(params, *CreateCpuBackend()).Run(inputs, context);
   }
 }

@@ -7,6 +7,28 @@
 
 namespace disc
 {
+  std::optional<Mat3> Inverse(const Mat3& m)
+  {
+    const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
+                       m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                       m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    if (std::abs(det) < 1e-12)
+    {
+      return std::nullopt;
+    }
+    Mat3 inverse{};
+    for (int r = 0; r < 3; r++)
+    {
+      for (int c = 0; c < 3; c++)
+      {
+        // Adjugate: the cofactor of (c, r).
+        const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
+        inverse[r][c] = (m[r1][c1] * m[r2][c2] - m[r1][c2] * m[r2][c1]) / det;
+      }
+    }
+    return inverse;
+  }
+
   Vec3 Geometry::IndexToPoint(const Vec3& index) const
   {
     Vec3 p = origin;

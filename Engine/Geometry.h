@@ -4,11 +4,15 @@
 // where the columns of `direction` are the unit vectors of the i, j and k axes in LPS.
 #include <array>
 #include <cstddef>
+#include <optional>
 
 namespace disc
 {
   using Vec3 = std::array<double, 3>;
   using Mat3 = std::array<std::array<double, 3>, 3>;  // row-major: m[row][col]
+
+  // The inverse of a 3x3 matrix (the adjugate over the determinant); none when singular.
+  std::optional<Mat3> Inverse(const Mat3& m);
 
   struct Geometry
   {

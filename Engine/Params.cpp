@@ -1,12 +1,15 @@
 #include "Params.h"
 
 #include "Exception.h"
+#include "ParamTable.h"
+
+#include <type_traits>
 
 namespace disc
 {
   namespace
   {
-    void Require(bool condition, const char* message)
+    void Require(bool condition, const std::string& message)
     {
       if (!condition)
       {
@@ -14,39 +17,43 @@ namespace disc
       }
     }
 
-    bool IsAutoOrPositive(double value)
+    // Each value against its range in the parameter table.
+    struct RangeCheck
     {
-      return std::isnan(value) || (value > 0 && std::isfinite(value));
-    }
+      template <typename T>
+      void operator()(const ParamKey& key, const T& value, const Range& range) const
+      {
+        const std::string name = key.key;
+        if constexpr (std::is_same_v<T, int>)
+        {
+          Require(range.Contains(value), name + " " + range.Requirement(true));
+        }
+        else if constexpr (std::is_same_v<T, double>)
+        {
+          if (std::isnan(value) && key.autoMeaning)
+          {
+            return;  // derived when the run starts
+          }
+          Require(std::isfinite(value) && range.Contains(value),
+                  name + " " + range.Requirement(false) +
+                    (key.autoMeaning ? std::string(" (or null: ") + key.autoMeaning + ")" : ""));
+        }
+        else if constexpr (std::is_same_v<T, std::array<int, 3>>)
+        {
+          for (int v : value)
+          {
+            Require(range.Contains(v), name + " " + range.Requirement(true));
+          }
+        }
+      }
+    };
   }
 
   void RegistrationParams::Validate() const
   {
-    Require(levels >= 1 && levels <= 6, "Levels must be between 1 and 6");
-    Require(maxIterationsPerLevel >= 1, "MaxIterationsPerLevel must be at least 1");
-    Require(stopEpsilon >= 0 && std::isfinite(stopEpsilon), "StopEpsilon must be >= 0");
-    Require(stopWindow >= 1, "StopWindow must be at least 1");
-    Require(smoothingSigma >= 0 && smoothingSigma <= 10, "SmoothingSigma must be in [0, 10] voxels");
-    for (int a = 0; a < 3; a++)
-    {
-      Require(patchRadius[a] >= 1 && patchRadius[a] <= 5, "PatchRadius must be in [1, 5]");
-      Require(fillRadius[a] >= 1 && fillRadius[a] <= 10, "FillRadius must be in [1, 10]");
-    }
-    Require(intensityDifferenceThreshold >= 0 && std::isfinite(intensityDifferenceThreshold),
-            "IntensityDifferenceThreshold must be >= 0");
-    Require(fillH > 0 && std::isfinite(fillH), "FillH must be > 0");
-    Require(IsAutoOrPositive(hu0), "HU0 must be > 0 (or unset for 2 x dHU)");
-    Require(hu0Floor >= 0 && std::isfinite(hu0Floor), "HU0Floor must be >= 0");
-    Require(IsAutoOrPositive(aMin), "AMin must be > 0 (or unset)");
-    Require(IsAutoOrPositive(aMax), "AMax must be > 0 (or unset)");
+    VisitParameters(*this, RangeCheck());
     Require(std::isnan(aMin) || std::isnan(aMax) || aMin < aMax, "AMin must be below AMax");
-    Require(aMinFactor > 0 && aMinFactor < aMaxFactor, "AMinFactor must be > 0 and below AMaxFactor");
-    Require(rigid.levels >= 1 && rigid.levels <= 5, "Rigid.Levels must be between 1 and 5");
-    Require(rigid.iterationsPerLevel >= 1, "Rigid.IterationsPerLevel must be at least 1");
-    Require(rigid.samplingFraction > 0 && rigid.samplingFraction <= 1,
-            "Rigid.SamplingFraction must be in (0, 1]");
-    Require(rigid.histogramBins >= 8 && rigid.histogramBins <= 512,
-            "Rigid.HistogramBins must be in [8, 512]");
+    Require(aMinFactor < aMaxFactor, "AMinFactor must be below AMaxFactor");
   }
 
   const char* ToString(Mode mode)

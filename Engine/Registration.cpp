@@ -82,46 +82,9 @@ namespace disc
     params_.Validate();
   }
 
-  void DeformableRegistration::SetLogSink(LogSink sink)
+  IterationSettings DeformableRegistration::ResolveSettings(RegistrationResult& result) const
   {
-    log_ = std::move(sink);
-  }
-
-  void DeformableRegistration::SetProgressCallback(ProgressCallback callback)
-  {
-    progress_ = std::move(callback);
-  }
-
-  void DeformableRegistration::SetCancelFlag(const std::atomic<bool>* cancel)
-  {
-    cancel_ = cancel;
-  }
-
-  void DeformableRegistration::Log(LogLevel level, const std::string& message) const
-  {
-    if (log_)
-    {
-      log_(level, message);
-    }
-  }
-
-  RegistrationResult DeformableRegistration::Run(const RegistrationInputs& inputs)
-  {
-    CheckInputs(inputs);
-    const Clock::time_point start = Clock::now();
     const bool disc = params_.mode == Mode::Disc;
-    const Geometry& full = inputs.fixed->geometry;
-
-    RegistrationResult result;
-    result.backend = backend_.Name();
-    backend_.SetInputs(*inputs.fixed, *inputs.moving, *inputs.valid);
-
-    result.deltaHU = params_.globalShift ? GlobalMeanShift(backend_) : 0.0;
-    if (result.deltaHU != 0)
-    {
-      backend_.ShiftFixed(static_cast<float>(result.deltaHU));
-    }
-
     IterationSettings iteration;
     iteration.correct = disc;
     iteration.force = params_.force;
@@ -129,104 +92,85 @@ namespace disc
     iteration.smoothingSigma = params_.smoothingSigma;
     iteration.stopWindow = params_.stopWindow;
     iteration.stopEpsilon = params_.stopEpsilon;
-    if (disc)
+    if (!disc)
     {
-      // Thresholds of the mask, measured before DIR.
-      result.medianA = backend_.MedianPatchRatio(params_.patchRadius);
-      if (!std::isfinite(result.medianA) || result.medianA <= 0)
-      {
-        throw Exception(ErrorKind::BadInput,
-                        "the CBCT has no textured region overlapping the CT: a = STD(CT)/STD(CBCT) "
-                        "is undefined everywhere");
-      }
-      result.hu0 = std::isnan(params_.hu0) ? std::max(2 * std::abs(result.deltaHU), params_.hu0Floor)
-                                           : params_.hu0;
-      result.aMin = std::isnan(params_.aMin) ? params_.aMinFactor * result.medianA : params_.aMin;
-      result.aMax = std::isnan(params_.aMax) ? params_.aMaxFactor * result.medianA : params_.aMax;
-      CorrectionSettings& correction = iteration.correction;
-      correction.patchRadius = params_.patchRadius;
-      correction.fillRadius = params_.fillRadius;
-      correction.fillH = static_cast<float>(params_.fillH);
-      correction.hu0 = static_cast<float>(result.hu0);
-      correction.aMin = static_cast<float>(result.aMin);
-      correction.aMax = static_cast<float>(result.aMax);
+      return iteration;
     }
+    // Thresholds of the mask, measured before DIR.
+    result.medianA = backend_.MedianPatchRatio(params_.patchRadius);
+    if (!std::isfinite(result.medianA) || result.medianA <= 0)
     {
-      std::ostringstream s;
-      s << "DISC " << ToString(params_.mode) << " on " << result.backend << ": dHU = "
-        << result.deltaHU;
-      if (disc)
-      {
-        s << ", median(a) = " << result.medianA << ", HU0 = " << result.hu0 << ", a in ["
-          << result.aMin << ", " << result.aMax << "]";
-      }
-      Log(LogLevel::Info, s.str());
+      throw Exception(ErrorKind::BadInput,
+                      "the CBCT has no textured region overlapping the CT: a = STD(CT)/STD(CBCT) "
+                      "is undefined everywhere");
     }
+    result.hu0 = std::isnan(params_.hu0) ? std::max(2 * std::abs(result.deltaHU), params_.hu0Floor)
+                                         : params_.hu0;
+    result.aMin = std::isnan(params_.aMin) ? params_.aMinFactor * result.medianA : params_.aMin;
+    result.aMax = std::isnan(params_.aMax) ? params_.aMaxFactor * result.medianA : params_.aMax;
+    CorrectionSettings& correction = iteration.correction;
+    correction.patchRadius = params_.patchRadius;
+    correction.fillRadius = params_.fillRadius;
+    correction.fillH = static_cast<float>(params_.fillH);
+    correction.hu0 = static_cast<float>(result.hu0);
+    correction.aMin = static_cast<float>(result.aMin);
+    correction.aMax = static_cast<float>(result.aMax);
+    return iteration;
+  }
 
-    result.secondsBeforeLevels = SecondsSince(start);
-    const std::vector<double> weights = LevelWeights(full, params_.levels);
-    double doneBefore = 0;
-    result.iterationsPerLevel.assign(params_.levels, 0);
-    result.secondsPerLevel.assign(params_.levels, 0.0);
-    for (int level = params_.levels - 1; level >= 0; level--)
+  int DeformableRegistration::RunLevel(int level, const Geometry& full, const IterationSettings& settings,
+                                       double doneBefore, double weight, RegistrationResult& result,
+                                       const RunContext& context) const
+  {
+    const int shrink = LevelShrink(level);
+    const Geometry grid = LevelGeometry(full, shrink);
+    backend_.BeginLevel(grid, shrink);
+    StoppingRule rule(params_.stopWindow, params_.stopEpsilon);
+    const int cap = params_.maxIterationsPerLevel;
+    int k = 0;
+    bool converged = false;
+    while (k < cap && !converged)
     {
-      const int shrink = LevelShrink(level);
-      const Clock::time_point levelStart = Clock::now();
-      backend_.BeginLevel(LevelGeometry(full, shrink), shrink);
-      StoppingRule rule(params_.stopWindow, params_.stopEpsilon);
-      int k = 0;
-      bool converged = false;
-      while (k < params_.maxIterationsPerLevel && !converged)
+      context.CheckCancel();
+      const std::vector<IterationStats> batch = backend_.RunIterations(settings, cap - k, rule.Recent());
+      if (batch.empty() || static_cast<int>(batch.size()) > cap - k)
       {
-        if (cancel_ && cancel_->load())
-        {
-          throw Exception(ErrorKind::Cancelled, "registration cancelled");
-        }
-        const std::vector<IterationStats> batch =
-          backend_.RunIterations(iteration, params_.maxIterationsPerLevel - k, rule.Recent());
-        if (batch.empty() || static_cast<int>(batch.size()) > params_.maxIterationsPerLevel - k)
-        {
-          throw Exception(ErrorKind::Internal, "back end ran no or too many iterations");
-        }
-        const double seconds = SecondsSince(start);
-        for (const IterationStats& stats : batch)
-        {
-          if (converged)
-          {
-            throw Exception(ErrorKind::Internal, "back end ran past the stopping rule");
-          }
-          k++;
-          IterationRecord record;
-          record.level = level;
-          record.iteration = k;
-          record.l = RelativeUpdate(stats.sumUpdate, stats.sumField);
-          if (disc && stats.validCount > 0)
-          {
-            record.meanA = stats.sumA / stats.validCount;
-            record.meanB = stats.sumB / stats.validCount;
-            record.maskedFraction = stats.maskedCount / stats.validCount;
-            record.fillPasses = stats.fillPasses;
-          }
-          record.seconds = seconds;
-          result.log.push_back(record);
-          if (progress_)
-          {
-            const double within = static_cast<double>(k) / params_.maxIterationsPerLevel;
-            progress_({doneBefore + weights[level] * within, level, k});
-          }
-          converged = rule.AddAndCheck(record.l);
-        }
+        throw Exception(ErrorKind::Internal, "back end ran no or too many iterations");
       }
-      result.iterationsPerLevel[level] = k;
-      result.secondsPerLevel[level] = SecondsSince(levelStart);
-      doneBefore += weights[level];
-      std::ostringstream s;
-      s << "level " << level << " (" << LevelGeometry(full, shrink).size[0] << "x"
-        << LevelGeometry(full, shrink).size[1] << "x" << LevelGeometry(full, shrink).size[2]
-        << "): " << k << " iterations";
-      Log(LogLevel::Info, s.str());
+      const double seconds = SecondsSince(start_);
+      for (const IterationStats& stats : batch)
+      {
+        if (converged)
+        {
+          throw Exception(ErrorKind::Internal, "back end ran past the stopping rule");
+        }
+        k++;
+        IterationRecord record;
+        record.level = level;
+        record.iteration = k;
+        record.l = RelativeUpdate(stats.sumUpdate, stats.sumField);
+        if (settings.correct && stats.validCount > 0)
+        {
+          record.meanA = stats.sumA / stats.validCount;
+          record.meanB = stats.sumB / stats.validCount;
+          record.maskedFraction = stats.maskedCount / stats.validCount;
+          record.fillPasses = stats.fillPasses;
+        }
+        record.seconds = seconds;
+        result.log.push_back(record);
+        context.Report(Stage::Deformable, doneBefore + weight * k / cap, level, k);
+        converged = rule.AddAndCheck(record.l);
+      }
     }
+    std::ostringstream s;
+    s << "level " << level << " (" << grid.size[0] << "x" << grid.size[1] << "x" << grid.size[2]
+      << "): " << k << " iterations";
+    context.Log(LogLevel::Info, s.str());
+    return k;
+  }
 
+  void DeformableRegistration::CollectOutputs(const RegistrationInputs& inputs, RegistrationResult& result) const
+  {
     // The deformed CT of the final field; a and b of the last iteration.
     backend_.WarpMoving();
     result.field = backend_.DownloadField();
@@ -241,11 +185,51 @@ namespace disc
     }
     result.a = backend_.DownloadA();
     result.b = backend_.DownloadB();
-    result.seconds = SecondsSince(start);
-    if (progress_)
+  }
+
+  RegistrationResult DeformableRegistration::Run(const RegistrationInputs& inputs, const RunContext& context)
+  {
+    CheckInputs(inputs);
+    start_ = Clock::now();
+    const Geometry& full = inputs.fixed->geometry;
+
+    RegistrationResult result;
+    result.backend = backend_.Name();
+    backend_.SetInputs(*inputs.fixed, *inputs.moving, *inputs.valid);
+    result.deltaHU = params_.globalShift ? GlobalMeanShift(backend_) : 0.0;
+    if (result.deltaHU != 0)
     {
-      progress_({1.0, 0, result.iterationsPerLevel[0]});
+      backend_.ShiftFixed(static_cast<float>(result.deltaHU));
     }
+    const IterationSettings settings = ResolveSettings(result);
+    {
+      std::ostringstream s;
+      s << "DISC " << ToString(params_.mode) << " on " << result.backend << ": dHU = " << result.deltaHU;
+      if (settings.correct)
+      {
+        s << ", median(a) = " << result.medianA << ", HU0 = " << result.hu0 << ", a in [" << result.aMin << ", "
+          << result.aMax << "]";
+      }
+      context.Log(LogLevel::Info, s.str());
+    }
+
+    result.secondsBeforeLevels = SecondsSince(start_);
+    const std::vector<double> weights = LevelWeights(full, params_.levels);
+    double doneBefore = 0;
+    result.iterationsPerLevel.assign(params_.levels, 0);
+    result.secondsPerLevel.assign(params_.levels, 0.0);
+    for (int level = params_.levels - 1; level >= 0; level--)
+    {
+      const Clock::time_point levelStart = Clock::now();
+      result.iterationsPerLevel[level] =
+        RunLevel(level, full, settings, doneBefore, weights[level], result, context);
+      result.secondsPerLevel[level] = SecondsSince(levelStart);
+      doneBefore += weights[level];
+    }
+
+    CollectOutputs(inputs, result);
+    result.seconds = SecondsSince(start_);
+    context.Report(Stage::Deformable, 1.0, 0, result.iterationsPerLevel[0]);
     return result;
   }
 }

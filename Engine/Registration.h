@@ -1,13 +1,12 @@
 #pragma once
 // The DISC / demons driver: global HU shift, thresholds measured before DIR, the pyramid, the
 // iteration loop with its stopping rule, progress and cancellation. Runs on any IBackend.
-#include "Log.h"
 #include "Params.h"
+#include "RunContext.h"
 #include "Volume.h"
 #include "backends/IBackend.h"
 
-#include <atomic>
-#include <functional>
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -26,15 +25,6 @@ namespace disc
     int fillPasses = 0;
     double seconds = 0;   // since the start of the DIR, when the back end returned this iteration
   };
-
-  struct ProgressInfo
-  {
-    double fraction = 0;  // 0..1 of the DIR
-    int level = 0;
-    int iteration = 0;
-  };
-
-  using ProgressCallback = std::function<void(const ProgressInfo&)>;
 
   struct RegistrationInputs
   {
@@ -59,7 +49,7 @@ namespace disc
     std::vector<double> secondsPerLevel;  // index = level: from its set-up to its last iteration
     double secondsBeforeLevels = 0;       // inputs' upload, mean match, median(a)
     std::vector<IterationRecord> log;
-    std::string backend;
+    std::string backend;      // the device it ran on: "cuda" or "cpu" (IBackend::Name)
     double seconds = 0;
   };
 
@@ -67,26 +57,27 @@ namespace disc
   // mean fixed over the valid voxels of the inputs `backend` holds.
   double GlobalMeanShift(IBackend& backend);
 
+  // The driver of one registration on a back end, split as ITK splits its PDE registrations:
+  // the thresholds measured before DIR, the iteration loop of one level (the per-voxel work is
+  // the back end's), and the pyramid that runs the levels coarse to fine.
   class DeformableRegistration
   {
   public:
     DeformableRegistration(const RegistrationParams& params, IBackend& backend);
 
-    void SetLogSink(LogSink sink);
-    void SetProgressCallback(ProgressCallback callback);
-    // Checked before each batch of iterations (one on the CPU); when it becomes true Run
-    // throws Exception(Cancelled).
-    void SetCancelFlag(const std::atomic<bool>* cancel);
-
-    RegistrationResult Run(const RegistrationInputs& inputs);
+    // Reports Stage::Deformable; checks the context's cancel flag before each batch of
+    // iterations (one on the CPU) and throws Exception(Cancelled) once it is raised.
+    RegistrationResult Run(const RegistrationInputs& inputs, const RunContext& context);
 
   private:
-    void Log(LogLevel level, const std::string& message) const;
+    IterationSettings ResolveSettings(RegistrationResult& result) const;
+    // Runs one level to its stopping rule or cap, appending to result.log; returns k.
+    int RunLevel(int level, const Geometry& full, const IterationSettings& settings, double doneBefore,
+                 double weight, RegistrationResult& result, const RunContext& context) const;
+    void CollectOutputs(const RegistrationInputs& inputs, RegistrationResult& result) const;
 
     RegistrationParams params_;
     IBackend& backend_;
-    LogSink log_;
-    ProgressCallback progress_;
-    const std::atomic<bool>* cancel_ = nullptr;
+    std::chrono::steady_clock::time_point start_;  // of Run: the log's seconds count from it
   };
 }

@@ -1,10 +1,10 @@
 # The Orthanc plugin: libOrthancDISC.so, plus disc_plugin_core, the sources that do not call
-# Orthanc (configuration, rules, request checks, registry, trigger logic, the DICOM-to-DICOM
-# task) so that the unit tests link them without a server.
+# Orthanc (configuration, rules, request checks, registry, trigger logic) so that the unit
+# tests link them without a server.
 if(NOT DISC_WITH_PLUGIN)
   return()
 endif()
-foreach(_needed disc_dicom disc_itk disc_contours disc_params_json)
+foreach(_needed disc_dicom disc_pipeline disc_json)
   if(NOT TARGET ${_needed})
     message(WARNING "Plugin: target ${_needed} is missing; the plugin is not built")
     return()
@@ -23,11 +23,11 @@ add_library(disc_plugin_core STATIC
   RegistrationRequest.cpp
   ResultRegistry.cpp
   AutoTrigger.cpp
-  RegistrationTask.cpp
+  JobOutcome.cpp
 )
 target_include_directories(disc_plugin_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(disc_plugin_core PUBLIC DISC_PLUGIN_VERSION="${PROJECT_VERSION}")
-target_link_libraries(disc_plugin_core PUBLIC disc_dicom disc_itk disc_contours disc_params_json disc_core jsoncpp_lib Threads::Threads)
+target_link_libraries(disc_plugin_core PUBLIC disc_dicom disc_pipeline disc_json disc_core jsoncpp_lib Threads::Threads)
 target_compile_options(disc_plugin_core PRIVATE -Wall -Wextra)
 
 # Resources/WebApp embedded into the plugin (re-configured when they change).

@@ -2,7 +2,6 @@
 
 #include "Exception.h"
 
-#include <cmath>
 #include <set>
 
 namespace disc
@@ -28,7 +27,7 @@ namespace disc
       {
         if (!value_.isObject())
         {
-          throw ConfigurationError(where_ + " must be a JSON object");
+          throw Exception(ErrorKind::BadParameter, where_ + " must be a JSON object");
         }
       }
 
@@ -49,7 +48,7 @@ namespace disc
         {
           if (!v->isBool())
           {
-            throw ConfigurationError(Key(name) + " must be true or false");
+            throw Exception(ErrorKind::BadParameter, Key(name) + " must be true or false");
           }
           target = v->asBool();
         }
@@ -61,30 +60,10 @@ namespace disc
         {
           if (!v->isInt() || v->asInt() < minimum || v->asInt() > maximum)
           {
-            throw ConfigurationError(Key(name) + " must be an integer in [" + std::to_string(minimum) +
-                                     ", " + std::to_string(maximum) + "]");
+            throw Exception(ErrorKind::BadParameter, Key(name) + " must be an integer in [" + std::to_string(minimum) +
+                            ", " + std::to_string(maximum) + "]");
           }
           target = v->asInt();
-        }
-      }
-
-      // null means "derive automatically" (NaN) where `nullable`.
-      void Double(double& target, const std::string& name, bool nullable = false)
-      {
-        if (const Json::Value* v = Find(name))
-        {
-          if (nullable && v->isNull())
-          {
-            target = NAN;
-          }
-          else if (v->isNumeric() && !v->isBool() && std::isfinite(v->asDouble()))
-          {
-            target = v->asDouble();
-          }
-          else
-          {
-            throw ConfigurationError(Key(name) + (nullable ? " must be a number or null" : " must be a number"));
-          }
         }
       }
 
@@ -94,30 +73,9 @@ namespace disc
         {
           if (!v->isString())
           {
-            throw ConfigurationError(Key(name) + " must be a string");
+            throw Exception(ErrorKind::BadParameter, Key(name) + " must be a string");
           }
           target = v->asString();
-        }
-      }
-
-      // A radius is one integer for all axes or [x, y, z].
-      void Radius(std::array<int, 3>& target, const std::string& name)
-      {
-        if (const Json::Value* v = Find(name))
-        {
-          if (v->isInt())
-          {
-            target = {{v->asInt(), v->asInt(), v->asInt()}};
-            return;
-          }
-          if (!v->isArray() || v->size() != 3 || !(*v)[0].isInt() || !(*v)[1].isInt() || !(*v)[2].isInt())
-          {
-            throw ConfigurationError(Key(name) + " must be an integer or an array of 3 integers [x, y, z]");
-          }
-          for (Json::ArrayIndex a = 0; a < 3; a++)
-          {
-            target[a] = (*v)[a].asInt();
-          }
         }
       }
 
@@ -127,7 +85,7 @@ namespace disc
         {
           if (used_.count(name) == 0)
           {
-            throw ConfigurationError(Key(name) + ": unknown key");
+            throw Exception(ErrorKind::BadParameter, Key(name) + ": unknown key");
           }
         }
       }
@@ -164,7 +122,7 @@ namespace disc
       }
       catch (const std::regex_error& e)
       {
-        throw ConfigurationError(where + " is not a valid regular expression (" + e.what() + "): " + source);
+        throw Exception(ErrorKind::BadParameter, where + " is not a valid regular expression (" + e.what() + "): " + source);
       }
     }
     return pattern;
@@ -178,71 +136,6 @@ namespace disc
     config.cbct.stationName = MakePattern(kDefaultCbctStation, "default");
     config.cbct.imageType = MakePattern(kDefaultCbctImageType, "default");
     return config;
-  }
-
-  void ApplyParameters(RegistrationParams& params, const Json::Value& overrides,
-                       const std::string& where, bool allowDevice)
-  {
-    ObjectReader reader(overrides, where);
-    try
-    {
-      std::string text = ToString(params.mode);
-      reader.String(text, "Mode");
-      params.mode = ParseMode(text);
-      text = ToString(params.force);
-      reader.String(text, "Force");
-      params.force = ParseForceType(text);
-      if (allowDevice)
-      {
-        text = ToString(params.device);
-        reader.String(text, "Device");
-        params.device = ParseDeviceChoice(text);
-      }
-    }
-    catch (const Exception& e)
-    {
-      throw ConfigurationError(where + ": " + e.what());
-    }
-
-    reader.Int(params.levels, "Levels", 1, 6);
-    reader.Int(params.maxIterationsPerLevel, "MaxIterationsPerLevel", 1, 100000);
-    reader.Double(params.stopEpsilon, "StopEpsilon");
-    reader.Int(params.stopWindow, "StopWindow", 1, 1000);
-    reader.Double(params.smoothingSigma, "SmoothingSigma");
-    reader.Double(params.intensityDifferenceThreshold, "IntensityDifferenceThreshold");
-    reader.Bool(params.globalShift, "GlobalShift");
-    reader.Radius(params.patchRadius, "PatchRadius");
-    reader.Radius(params.fillRadius, "FillRadius");
-    reader.Double(params.fillH, "FillH");
-    reader.Double(params.hu0, "HU0", true);
-    reader.Double(params.hu0Floor, "HU0Floor");
-    reader.Double(params.aMin, "AMin", true);
-    reader.Double(params.aMax, "AMax", true);
-    reader.Double(params.aMinFactor, "AMinFactor");
-    reader.Double(params.aMaxFactor, "AMaxFactor");
-    reader.Double(params.cbctPaddingValue, "CbctPaddingValue", true);
-
-    if (const Json::Value* rigid = reader.Find("Rigid"))
-    {
-      ObjectReader r(*rigid, reader.Key("Rigid"));
-      r.Bool(params.rigid.enabled, "Enabled");
-      r.Int(params.rigid.levels, "Levels", 1, 5);
-      r.Int(params.rigid.iterationsPerLevel, "IterationsPerLevel", 1, 100000);
-      r.Double(params.rigid.samplingFraction, "SamplingFraction");
-      r.Int(params.rigid.histogramBins, "HistogramBins", 8, 512);
-      r.RejectUnknownKeys();
-    }
-    reader.RejectUnknownKeys();
-
-    try
-    {
-      params.Validate();
-    }
-    catch (const Exception& e)
-    {
-      // The engine's messages name the parameter by the key used here.
-      throw ConfigurationError(where + ": " + e.what());
-    }
   }
 
   Configuration ParseConfiguration(const Json::Value& section)
@@ -263,7 +156,7 @@ namespace disc
     }
     catch (const Exception& e)
     {
-      throw ConfigurationError(reader.Key("Device") + ": " + e.what());
+      throw Exception(ErrorKind::BadParameter, reader.Key("Device") + ": " + e.what());
     }
 
     if (const Json::Value* rules = reader.Find("CbctRules"))
@@ -296,15 +189,15 @@ namespace disc
       {
         if (text->empty() || text->size() > 64)
         {
-          throw ConfigurationError(reader.Key("OutputSeriesDescriptions") +
-                                   ": descriptions must have 1 to 64 characters (DICOM LO)");
+          throw Exception(ErrorKind::BadParameter, reader.Key("OutputSeriesDescriptions") +
+                          ": descriptions must have 1 to 64 characters (DICOM LO)");
         }
       }
     }
 
     if (const Json::Value* parameters = reader.Find("Parameters"))
     {
-      ApplyParameters(config.parameters, *parameters, reader.Key("Parameters"), false);
+      ApplyParametersJson(config.parameters, *parameters, reader.Key("Parameters"), false);
     }
     else
     {

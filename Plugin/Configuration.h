@@ -1,28 +1,20 @@
 #pragma once
 // The "DISC" section of orthanc.json, read once at start-up into a plain struct. This is the
 // only place that fills disc::RegistrationParams (from the configuration and from the
-// "Parameters" overrides of a REST request). Every problem throws ConfigurationError naming
-// the offending key, so a bad configuration stops Orthanc with a message a person can act on.
+// "Parameters" overrides of a REST request). Every problem throws Exception(BadParameter)
+// naming the offending key, so a bad configuration stops Orthanc with a message a person can
+// act on.
+#include "CaseWriting.h"
 #include "Params.h"
 #include "ParamsJson.h"
 
 #include <json/value.h>
 
 #include <regex>
-#include <stdexcept>
 #include <string>
 
 namespace disc
 {
-  class ConfigurationError : public std::runtime_error
-  {
-  public:
-    explicit ConfigurationError(const std::string& message) :
-      std::runtime_error(message)
-    {
-    }
-  };
-
   // A case-insensitive regular expression together with the text it was built from.
   struct Pattern
   {
@@ -47,13 +39,6 @@ namespace disc
     bool preferStructureSetReference = true;  // prefer CTs referenced by an RTSTRUCT
   };
 
-  struct OutputDescriptions
-  {
-    std::string registration = "DISC deformable registration";
-    std::string correctedCbct = "DISC corrected CBCT";
-    std::string structureSet = "DISC propagated structures";
-  };
-
   struct Configuration
   {
     bool enabled = true;               // false: the plugin loads but registers nothing
@@ -71,12 +56,6 @@ namespace disc
 
   // `section` is the value of "DISC". Unknown keys, wrong types and out-of-range values throw.
   Configuration ParseConfiguration(const Json::Value& section);
-
-  // Applies the keys of `overrides` (the object form of "Parameters") to `params`, then
-  // validates the result. `where` prefixes error messages ("DISC.Parameters", "Parameters").
-  // With `allowDevice` the key "Device" is accepted too (REST requests).
-  void ApplyParameters(RegistrationParams& params, const Json::Value& overrides,
-                       const std::string& where, bool allowDevice);
 
   Pattern MakePattern(const std::string& source, const std::string& where);
 }

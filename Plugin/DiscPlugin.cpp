@@ -31,12 +31,15 @@ namespace disc
     RegistrationJob::SetConcurrency(config_.concurrentJobs);
   }
 
-  std::string DiscPlugin::Submit(const RegistrationRequest& request, bool automatic)
+  DiscPlugin::Submitted DiscPlugin::Submit(const RegistrationRequest& request, bool automatic)
   {
-    std::unique_ptr<OrthancJob> job(new RegistrationJob(request, config_.outputs, registry_, automatic));
-    const std::string id = OrthancJob::Submit(std::move(job), request.priority);
-    LogInfo("job " + id + ": register CBCT " + request.cbct.id + " to CT " + request.ct.id);
-    return id;
+    Submitted submitted;
+    submitted.outcome = std::make_shared<JobOutcome>();
+    std::unique_ptr<OrthancJob> job(
+      new RegistrationJob(request, config_.outputs, registry_, automatic, submitted.outcome));
+    submitted.jobId = OrthancJob::Submit(std::move(job), request.priority);
+    LogInfo("job " + submitted.jobId + ": register CBCT " + request.cbct.id + " to CT " + request.ct.id);
+    return submitted;
   }
 
   void DiscPlugin::OnOrthancStarted()
@@ -79,7 +82,7 @@ namespace disc
   {
     if (!plugin_)
     {
-      throw OrthancError(OrthancPluginErrorCode_BadSequenceOfCalls, "The DISC plugin is not initialised");
+      throw Exception(ErrorKind::Server, "The DISC plugin is not initialised");
     }
     return *plugin_;
   }

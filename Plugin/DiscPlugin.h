@@ -4,6 +4,7 @@
 // trigger, and job submission. REST handlers and the change callback reach it via GetPlugin().
 #include "AutoTrigger.h"
 #include "Configuration.h"
+#include "JobOutcome.h"
 #include "OrthancApi.h"
 #include "OrthancStore.h"
 #include "RegistrationRequest.h"
@@ -32,8 +33,14 @@ namespace disc
       return registry_;
     }
 
-    // Submits a RegistrationJob; returns its Orthanc job identifier.
-    std::string Submit(const RegistrationRequest& request, bool automatic);
+    struct Submitted
+    {
+      std::string jobId;                     // Orthanc's job identifier
+      std::shared_ptr<JobOutcome> outcome;   // ends when the job does
+    };
+
+    // Submits a RegistrationJob.
+    Submitted Submit(const RegistrationRequest& request, bool automatic);
 
     void OnOrthancStarted();
     void OnOrthancStopped();

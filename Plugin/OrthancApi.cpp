@@ -27,7 +27,7 @@ namespace disc
   {
     if (context_ == nullptr)
     {
-      throw OrthancError(OrthancPluginErrorCode_BadSequenceOfCalls, "The Orthanc context is not set");
+      throw Exception(ErrorKind::Server, "The Orthanc context is not set");
     }
     return context_;
   }
@@ -94,7 +94,7 @@ namespace disc
     std::string errors;
     if (!reader->parse(text.data(), text.data() + text.size(), &value, &errors))
     {
-      throw OrthancError(OrthancPluginErrorCode_BadJson, "Not JSON: " + errors);
+      throw Exception(ErrorKind::Server, "Not JSON: " + errors);
     }
     return value;
   }
@@ -134,7 +134,7 @@ namespace disc
     const OrthancPluginErrorCode code = OrthancPluginRestApiGet(GetOrthancContext(), *buffer, uri.c_str());
     if (code != OrthancPluginErrorCode_Success)
     {
-      throw OrthancError(code, "GET " + uri + " failed: " + Describe(code));
+      throw Exception(ErrorKind::Server, "GET " + uri + " failed: " + Describe(code));
     }
     return buffer.ToString();
   }
@@ -151,7 +151,7 @@ namespace disc
       OrthancPluginRestApiPost(GetOrthancContext(), *buffer, uri.c_str(), body.data(), body.size());
     if (code != OrthancPluginErrorCode_Success)
     {
-      throw OrthancError(code, "POST " + uri + " failed: " + Describe(code));
+      throw Exception(ErrorKind::Server, "POST " + uri + " failed: " + Describe(code));
     }
     return buffer.ToJson();
   }

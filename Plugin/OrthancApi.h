@@ -1,33 +1,17 @@
 #pragma once
 // Our thin C++ layer over Orthanc's C plugin SDK: the context, logging, owned SDK buffers and
-// strings, and calls to Orthanc's built-in REST API. SDK failures throw OrthancError.
+// strings, and calls to Orthanc's built-in REST API. SDK failures throw
+// Exception(Server).
+#include "Exception.h"
+
 #include <orthanc/OrthancCPlugin.h>
 
 #include <json/value.h>
 
-#include <stdexcept>
 #include <string>
 
 namespace disc
 {
-  class OrthancError : public std::runtime_error
-  {
-  public:
-    OrthancError(OrthancPluginErrorCode code, const std::string& what) :
-      std::runtime_error(what),
-      code_(code)
-    {
-    }
-
-    OrthancPluginErrorCode GetCode() const
-    {
-      return code_;
-    }
-
-  private:
-    OrthancPluginErrorCode code_;
-  };
-
   void SetOrthancContext(OrthancPluginContext* context);
   OrthancPluginContext* GetOrthancContext();  // throws when not set
 
@@ -51,7 +35,7 @@ namespace disc
 
     void Clear();
     std::string ToString() const;
-    Json::Value ToJson() const;  // throws OrthancError when not JSON
+    Json::Value ToJson() const;  // throws Exception(Server) when not JSON
 
   private:
     OrthancPluginMemoryBuffer buffer_;
@@ -82,7 +66,7 @@ namespace disc
     char* text_;
   };
 
-  Json::Value ParseJson(const std::string& text);  // throws OrthancError when not JSON
+  Json::Value ParseJson(const std::string& text);  // throws Exception(Server) when not JSON
   std::string WriteJson(const Json::Value& value, bool indented = true);
 
   // Built-in REST API of Orthanc. The *IfExists forms return false where Orthanc answers an

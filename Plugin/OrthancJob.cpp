@@ -17,7 +17,7 @@ namespace disc
       CallbackGetSerialized, CallbackStep, CallbackStop, CallbackReset);
     if (handle == nullptr)
     {
-      throw OrthancError(OrthancPluginErrorCode_Plugin, "Cannot create the job");
+      throw Exception(ErrorKind::Server, "Cannot create the job");
     }
     job.release();  // from here Orthanc's finalize callback deletes it
 
@@ -25,7 +25,7 @@ namespace disc
     if (id.IsNull())
     {
       // Not freed here: the jobs registry may already own the handle.
-      throw OrthancError(OrthancPluginErrorCode_Plugin, "Cannot submit the job");
+      throw Exception(ErrorKind::Server, "Cannot submit the job");
     }
     return id.ToString();
   }

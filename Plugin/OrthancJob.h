@@ -21,7 +21,7 @@ namespace disc
     OrthancJob(const OrthancJob&) = delete;
     OrthancJob& operator=(const OrthancJob&) = delete;
 
-    // Returns the job identifier Orthanc assigned. Throws OrthancError (the job is then freed).
+    // Returns the job identifier Orthanc assigned. Throws Exception(Server) (the job is then freed).
     static std::string Submit(std::unique_ptr<OrthancJob> job, int priority);
 
   protected:

@@ -1,11 +1,19 @@
 #include "RegistrationJob.h"
 
+#include "CaseMetricsJson.h"
+#include "CaseReading.h"
+#include "CaseWriting.h"
 #include "Exception.h"
-#include "RegistrationTask.h"
+#include "RegisterCase.h"
 #include "ResultUploader.h"
+#include "RunContext.h"
 
 #include <chrono>
 #include <ctime>
+
+#ifndef DISC_PLUGIN_VERSION
+#error DISC_PLUGIN_VERSION must be defined by the build
+#endif
 
 namespace disc
 {
@@ -13,9 +21,12 @@ namespace disc
   {
     const char* const kJobType = "DISC";
 
-    // Shares of the job's progress.
-    const double kDownloadShare = 0.08;
-    const double kUploadShare = 0.07;
+    using Clock = std::chrono::steady_clock;
+
+    double SecondsSince(Clock::time_point start)
+    {
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    }
 
     // A counting semaphore limiting concurrent registrations, with counters for /disc/status.
     class JobSlots
@@ -94,39 +105,74 @@ namespace disc
       return text;
     }
 
-    const char* KindName(ErrorKind kind)
+    void LogToOrthanc(LogLevel level, const std::string& message)
     {
-      switch (kind)
+      if (level == LogLevel::Error)
       {
-        case ErrorKind::BadInput:
-          return "BadInput";
-        case ErrorKind::BadParameter:
-          return "BadParameter";
-        case ErrorKind::Device:
-          return "Device";
-        case ErrorKind::Cancelled:
-          return "Cancelled";
-        default:
-          return "Internal";
+        LogError(message);
+      }
+      else if (level == LogLevel::Warning)
+      {
+        LogWarning(message);
+      }
+      else
+      {
+        LogInfo(message);
       }
     }
 
-    void CheckCancel(const std::atomic<bool>& cancel)
+    // The job content's "Stage": what runs now, with the pyramid level and iteration of the DIR.
+    std::string StageText(const Progress& p)
     {
-      if (cancel.load())
+      std::string text = Describe(p.stage);
+      if (p.stage == Stage::Deformable)
       {
-        throw Exception(ErrorKind::Cancelled, "Cancelled");
+        text += " level " + std::to_string(p.level) + " iteration " + std::to_string(p.iteration);
       }
+      return text;
+    }
+
+    struct DownloadedFiles
+    {
+      std::vector<std::string> ct;
+      std::vector<std::string> cbct;
+      std::optional<std::string> structureSet;
+    };
+
+    DownloadedFiles Download(const RegistrationRequest& request, const RunContext& context)
+    {
+      DownloadedFiles files;
+      const size_t total = request.ct.instances.size() + request.cbct.instances.size() + 1;
+      size_t done = 0;
+      auto download = [&](const std::string& instanceId) {
+        context.CheckCancel();
+        context.Report(Stage::Download, static_cast<double>(done++) / total);
+        return RestGetBytes("/instances/" + instanceId + "/file");
+      };
+      for (const std::string& id : request.ct.instances)
+      {
+        files.ct.push_back(download(id));
+      }
+      for (const std::string& id : request.cbct.instances)
+      {
+        files.cbct.push_back(download(id));
+      }
+      if (request.structureSet)
+      {
+        files.structureSet = download(request.structureSet->instanceId);
+      }
+      return files;
     }
   }
 
   RegistrationJob::RegistrationJob(RegistrationRequest request, const OutputDescriptions& descriptions,
-                                   ResultRegistry& registry, bool automatic) :
+                                   ResultRegistry& registry, bool automatic, std::shared_ptr<JobOutcome> outcome) :
     OrthancJob(kJobType),
     request_(std::move(request)),
     descriptions_(descriptions),
     registry_(registry),
-    automatic_(automatic)
+    automatic_(automatic),
+    outcome_(std::move(outcome))
   {
     UpdateContent(BaseContent());
   }
@@ -135,6 +181,8 @@ namespace disc
   {
     cancel_ = true;
     JoinWorker();
+    // Orthanc deletes a job that never ran at shutdown: its waiter must not wait for ever.
+    outcome_->Fail(ErrorKind::Cancelled, "the job was removed before it finished");
   }
 
   void RegistrationJob::SetConcurrency(int slots)
@@ -241,26 +289,28 @@ namespace disc
   {
     try
     {
-      Execute();
+      const Json::Value content = Execute();
+      outcome_->Succeed(content);
       Finish(State::Succeeded);
     }
     catch (const std::exception& e)
     {
+      const Exception* typed = dynamic_cast<const Exception*>(&e);
+      const ErrorKind kind = typed != nullptr ? typed->GetKind() : ErrorKind::Internal;
       Json::Value content = BaseContent();
-      const Exception* engine = dynamic_cast<const Exception*>(&e);
       content["Error"] = e.what();
-      content["ErrorKind"] = engine != nullptr ? KindName(engine->GetKind())
-                                               : dynamic_cast<const OrthancError*>(&e) != nullptr ? "Orthanc" : "Internal";
+      content["ErrorKind"] = ToString(kind);
       UpdateContent(content);
-      if (engine == nullptr || engine->GetKind() != ErrorKind::Cancelled)
+      if (kind != ErrorKind::Cancelled)
       {
         LogError("registration of CBCT " + request_.cbct.id + " to CT " + request_.ct.id + " failed: " + e.what());
       }
+      outcome_->Fail(kind, e.what());
       Finish(State::Failed);
     }
   }
 
-  void RegistrationJob::Execute()
+  Json::Value RegistrationJob::Execute()
   {
     Report(0, "waiting for a free registration slot");
     if (!slots_.Acquire(cancel_))
@@ -269,55 +319,46 @@ namespace disc
     }
     SlotGuard slot;
 
-    RegistrationTaskInput input;
-    input.parameters = request_.parameters;
-    input.descriptions = descriptions_;
-    const size_t total = request_.ct.instances.size() + request_.cbct.instances.size() + 1;
-    size_t done = 0;
-    auto download = [&](const std::string& instanceId)
-    {
-      CheckCancel(cancel_);
-      Report(kDownloadShare * static_cast<double>(done++) / total, "downloading the series");
-      return RestGetBytes("/instances/" + instanceId + "/file");
-    };
-    for (const std::string& id : request_.ct.instances)
-    {
-      input.ctFiles.push_back(download(id));
-    }
-    for (const std::string& id : request_.cbct.instances)
-    {
-      input.cbctFiles.push_back(download(id));
-    }
-    if (request_.structureSet)
-    {
-      input.structureSetFile = download(request_.structureSet->instanceId);
-    }
+    const Clock::time_point start = Clock::now();
+    const ProgressPlan plan({Stage::Download, Stage::Decode, Stage::Rigid, Stage::Resample, Stage::Deformable,
+                             Stage::Propagation, Stage::Encode, Stage::Upload});
+    const RunContext context(LogToOrthanc, [&](const Progress& p) { Report(plan.Overall(p), StageText(p)); },
+                             &cancel_);
+    StageSeconds seconds;
+    Clock::time_point step = Clock::now();
+    const DownloadedFiles files = Download(request_, context);
+    seconds.Add(Stage::Download, SecondsSince(step));
 
-    const auto log = [](LogLevel level, const std::string& message)
-    {
-      if (level == LogLevel::Error)
-      {
-        LogError(message);
-      }
-      else if (level == LogLevel::Warning)
-      {
-        LogWarning(message);
-      }
-      else
-      {
-        LogInfo(message);
-      }
-    };
-    const auto progress = [this](double fraction, const std::string& stage)
-    {
-      Report(kDownloadShare + (1 - kDownloadShare - kUploadShare) * fraction, stage);
-    };
-    const RegistrationTaskOutput output = RunRegistrationTask(input, progress, &cancel_, log);
-    CheckCancel(cancel_);
+    context.Report(Stage::Decode, 0);
+    step = Clock::now();
+    const DicomCase input = ReadDicomCase(files.ct, files.cbct, files.structureSet);
+    seconds.Add(Stage::Decode, SecondsSince(step));
+    context.CheckCancel();
 
-    Report(1 - kUploadShare, "storing the results");
-    registry_.AnnounceOutputSeries(output.correctedSeriesUid);
-    const UploadedResults stored = UploadResults(output);
+    CaseInput registration;
+    registration.ct = &input.ct.image;
+    registration.cbct = &input.cbct.image;
+    registration.ctStructures = input.structureSet ? &input.structureSet->structures : nullptr;
+    registration.params = request_.parameters;
+    const CaseResult result = RegisterCase(registration, context);
+    for (const auto& [stage, s] : result.seconds.entries)
+    {
+      seconds.Add(stage, s);
+    }
+    context.CheckCancel();
+
+    context.Report(Stage::Encode, 0);
+    step = Clock::now();
+    const DicomOutputs outputs =
+      WriteDicomCase(input, result, request_.parameters.mode, descriptions_, DISC_PLUGIN_VERSION);
+    seconds.Add(Stage::Encode, SecondsSince(step));
+    context.CheckCancel();
+
+    context.Report(Stage::Upload, 0);
+    step = Clock::now();
+    registry_.AnnounceOutputSeries(outputs.correctedSeriesUid);
+    const UploadedResults stored = UploadResults(outputs);
+    seconds.Add(Stage::Upload, SecondsSince(step));
 
     Json::Value content = BaseContent();
     content["Registration"] = stored.registrationInstance;
@@ -325,9 +366,12 @@ namespace disc
     content["CorrectedCBCT"] = stored.correctedSeries;
     content["RTSTRUCT"] = stored.structureSetInstance ? Json::Value(*stored.structureSetInstance) : Json::Value();
     content["RTSTRUCTSeries"] = stored.structureSetSeries ? Json::Value(*stored.structureSetSeries) : Json::Value();
-    content["Metrics"] = output.metrics;
-    content["Device"] = output.device;
-    content["Seconds"] = output.seconds;
+    content["Metrics"] = CaseMetricsJson(result, registration.ctStructures);
+    content["Metrics"]["CBCTSlices"] = static_cast<Json::UInt64>(input.cbct.info.sopInstanceUids.size());
+    content["Metrics"]["CTSlices"] = static_cast<Json::UInt64>(input.ct.info.sopInstanceUids.size());
+    content["Stages"] = StageSecondsJson(seconds);
+    content["Device"] = result.registration.backend;
+    content["Seconds"] = SecondsSince(start);
     content["Stage"] = "done";
 
     Json::Value record = content;
@@ -337,6 +381,7 @@ namespace disc
     UpdateContent(content);
     UpdateProgress(1);
     LogInfo("registered CBCT " + request_.cbct.id + " to CT " + request_.ct.id + " in " +
-            std::to_string(output.seconds) + " s on " + output.device);
+            std::to_string(content["Seconds"].asDouble()) + " s on " + result.registration.backend);
+    return content;
   }
 }

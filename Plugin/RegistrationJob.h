@@ -4,16 +4,19 @@
 // pause (through Stop) between steps, and Stop raises the engine's cancel flag, which the
 // rigid and deformable stages check every iteration.
 //
-// Progress: downloading the series, then the task (rigid stage, each demons level), then the
-// upload. Content while running: CT, CBCT, Parameters, Stage; on success the job's results
-// (see ResultContent); on failure "Error" (the reason) and "ErrorKind".
+// The data path, top to bottom in Execute: download the series -> ReadDicomCase ->
+// RegisterCase -> WriteDicomCase -> UploadResults. Progress follows the stages (RunContext);
+// content while running: CT, CBCT, Parameters, Stage; on success the results, the metrics and
+// the seconds of each stage ("Stages"); on failure "Error" (the reason) and "ErrorKind".
 #include "Configuration.h"
+#include "JobOutcome.h"
 #include "OrthancJob.h"
 #include "RegistrationRequest.h"
 #include "ResultRegistry.h"
 
 #include <atomic>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -22,8 +25,9 @@ namespace disc
   class RegistrationJob : public OrthancJob
   {
   public:
+    // `outcome` receives the job's end (success or failure) for a synchronous request.
     RegistrationJob(RegistrationRequest request, const OutputDescriptions& descriptions,
-                    ResultRegistry& registry, bool automatic);
+                    ResultRegistry& registry, bool automatic, std::shared_ptr<JobOutcome> outcome);
     ~RegistrationJob() override;
 
     // How many registrations run at once; more jobs wait (cancellable) for a slot.
@@ -47,7 +51,7 @@ namespace disc
     };
 
     void Work();
-    void Execute();
+    Json::Value Execute();
     void Finish(State state);
     void Report(double fraction, const std::string& stage);
     void JoinWorker();
@@ -57,6 +61,7 @@ namespace disc
     const OutputDescriptions descriptions_;
     ResultRegistry& registry_;
     const bool automatic_;
+    const std::shared_ptr<JobOutcome> outcome_;
 
     std::thread worker_;
     std::atomic<bool> cancel_{false};

@@ -1,5 +1,7 @@
 #include "RegistrationRequest.h"
 
+#include "Exception.h"
+
 #include <json/reader.h>
 
 #include <algorithm>
@@ -20,11 +22,11 @@ namespace disc
       std::string errors;
       if (!reader->parse(body.data(), body.data() + body.size(), &root, &errors))
       {
-        throw BadRequest("The body is not valid JSON: " + errors);
+        throw Exception(ErrorKind::BadRequest, "The body is not valid JSON: " + errors);
       }
       if (!root.isObject())
       {
-        throw BadRequest("The body must be a JSON object");
+        throw Exception(ErrorKind::BadRequest, "The body must be a JSON object");
       }
       return root;
     }
@@ -33,11 +35,11 @@ namespace disc
     {
       if (!root.isMember(key))
       {
-        throw BadRequest(std::string("Missing \"") + key + "\" (an Orthanc series identifier)");
+        throw Exception(ErrorKind::BadRequest, std::string("Missing \"") + key + "\" (an Orthanc series identifier)");
       }
       if (!root[key].isString() || root[key].asString().empty())
       {
-        throw BadRequest(std::string("\"") + key + "\" must be a non-empty string");
+        throw Exception(ErrorKind::BadRequest, std::string("\"") + key + "\" must be a non-empty string");
       }
       return root[key].asString();
     }
@@ -47,12 +49,12 @@ namespace disc
       StoredSeries info;
       if (!store.LookupSeries(info, id))
       {
-        throw BadRequest(std::string("Unknown ") + role + " series: " + id);
+        throw Exception(ErrorKind::BadRequest, std::string("Unknown ") + role + " series: " + id);
       }
       if (info.modality != "CT")
       {
-        throw BadRequest(std::string("The ") + role + " series " + id + " is not a CT (modality \"" +
-                         info.modality + "\")");
+        throw Exception(ErrorKind::BadRequest, std::string("The ") + role + " series " + id + " is not a CT (modality \"" +
+                        info.modality + "\")");
       }
       return info;
     }
@@ -62,16 +64,16 @@ namespace disc
   {
     if (ct.id == cbct.id)
     {
-      throw BadRequest("CT and CBCT are the same series: " + ct.id);
+      throw Exception(ErrorKind::BadRequest, "CT and CBCT are the same series: " + ct.id);
     }
     if (ct.patientId != cbct.patientId)
     {
-      throw BadRequest("CT and CBCT belong to different patients (\"" + ct.dicomPatientId + "\" and \"" +
-                       cbct.dicomPatientId + "\")");
+      throw Exception(ErrorKind::BadRequest, "CT and CBCT belong to different patients (\"" + ct.dicomPatientId + "\" and \"" +
+                      cbct.dicomPatientId + "\")");
     }
     if (ct.instances.empty() || cbct.instances.empty())
     {
-      throw BadRequest("A series without instances cannot be registered");
+      throw Exception(ErrorKind::BadRequest, "A series without instances cannot be registered");
     }
   }
 
@@ -84,7 +86,7 @@ namespace disc
     {
       if (known.count(key) == 0)
       {
-        throw BadRequest("Unknown key \"" + key + "\" (expected CT, CBCT, RTSTRUCT, Parameters, Synchronous, Priority)");
+        throw Exception(ErrorKind::BadRequest, "Unknown key \"" + key + "\" (expected CT, CBCT, RTSTRUCT, Parameters, Synchronous, Priority)");
       }
     }
 
@@ -94,7 +96,7 @@ namespace disc
     {
       if (!root["Synchronous"].isBool())
       {
-        throw BadRequest("\"Synchronous\" must be true or false");
+        throw Exception(ErrorKind::BadRequest, "\"Synchronous\" must be true or false");
       }
       request.synchronous = root["Synchronous"].asBool();
     }
@@ -102,7 +104,7 @@ namespace disc
     {
       if (!root["Priority"].isInt())
       {
-        throw BadRequest("\"Priority\" must be an integer");
+        throw Exception(ErrorKind::BadRequest, "\"Priority\" must be an integer");
       }
       request.priority = root["Priority"].asInt();
     }
@@ -110,14 +112,7 @@ namespace disc
     request.parameters = config.parameters;
     if (root.isMember("Parameters"))
     {
-      try
-      {
-        ApplyParameters(request.parameters, root["Parameters"], "Parameters", true);
-      }
-      catch (const ConfigurationError& e)
-      {
-        throw BadRequest(e.what());
-      }
+      ApplyParametersJson(request.parameters, root["Parameters"], "Parameters", true);
     }
 
     request.ct = LookupCtSeries(store, RequiredString(root, "CT"), "CT");
@@ -130,8 +125,8 @@ namespace disc
       const StoredStructureSet* chosen = FindStructureSetFor(request.ct, all);
       if (chosen == nullptr)
       {
-        throw BadRequest("Missing RTSTRUCT: no RTSTRUCT references the CT series " + request.ct.id +
-                         "; give \"RTSTRUCT\": <instance id>, or \"RTSTRUCT\": null to register without structures");
+        throw Exception(ErrorKind::BadRequest, "Missing RTSTRUCT: no RTSTRUCT references the CT series " + request.ct.id +
+                        "; give \"RTSTRUCT\": <instance id>, or \"RTSTRUCT\": null to register without structures");
       }
       request.structureSet = *chosen;
     }
@@ -139,22 +134,22 @@ namespace disc
     {
       if (!root["RTSTRUCT"].isString())
       {
-        throw BadRequest("\"RTSTRUCT\" must be an instance identifier or null");
+        throw Exception(ErrorKind::BadRequest, "\"RTSTRUCT\" must be an instance identifier or null");
       }
       const std::string id = root["RTSTRUCT"].asString();
       StoredStructureSet rt;
       if (!store.LookupStructureSet(rt, id))
       {
-        throw BadRequest("Missing RTSTRUCT: no RTSTRUCT instance " + id);
+        throw Exception(ErrorKind::BadRequest, "Missing RTSTRUCT: no RTSTRUCT instance " + id);
       }
       if (rt.patientId != request.ct.patientId)
       {
-        throw BadRequest("The RTSTRUCT " + id + " belongs to another patient than the CT");
+        throw Exception(ErrorKind::BadRequest, "The RTSTRUCT " + id + " belongs to another patient than the CT");
       }
       const auto& refs = rt.referencedSeriesUids;
       if (std::find(refs.begin(), refs.end(), request.ct.seriesInstanceUid) == refs.end())
       {
-        throw BadRequest("The RTSTRUCT " + id + " does not reference the CT series " + request.ct.id);
+        throw Exception(ErrorKind::BadRequest, "The RTSTRUCT " + id + " does not reference the CT series " + request.ct.id);
       }
       request.structureSet = rt;
     }

@@ -1,25 +1,15 @@
 #pragma once
 // POST /disc/register: parsing and checking the body against what Orthanc holds. Every
-// problem throws BadRequest with a message naming it; the REST layer answers 400 with it.
+// problem throws Exception(BadRequest) with a message naming it; the REST layer answers 400.
 #include "Configuration.h"
 #include "DicomStore.h"
 #include "SeriesClassifier.h"
 
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 namespace disc
 {
-  class BadRequest : public std::runtime_error
-  {
-  public:
-    explicit BadRequest(const std::string& message) :
-      std::runtime_error(message)
-    {
-    }
-  };
-
   // A registration to run, checked: both series exist, are CT, belong to the same patient; the
   // RTSTRUCT (if any) exists, belongs to the patient and references the CT.
   struct RegistrationRequest
@@ -32,7 +22,7 @@ namespace disc
     int priority = 0;
   };
 
-  // Throws BadRequest for malformed JSON and every check above. "RTSTRUCT" absent: the newest
+  // Throws Exception(BadRequest) for malformed JSON and every check above. "RTSTRUCT" absent: the newest
   // RTSTRUCT referencing the CT, and a 400 if there is none; "RTSTRUCT": null registers without
   // structures.
   RegistrationRequest ParseRegistrationRequest(const std::string& body, IDicomStore& store,

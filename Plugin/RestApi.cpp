@@ -1,45 +1,26 @@
 #include "RestApi.h"
 
 #include "DiscPlugin.h"
+#include "HttpStatus.h"
 #include "RegistrationJob.h"
 #include "backends/BackendFactory.h"
 
-#include <chrono>
-#include <thread>
 
 namespace disc
 {
   namespace
   {
     // Waits for a submitted job the way Orthanc's own synchronous routes do, and answers its
-    // content (400 when the input was unusable, 500 for other failures).
-    void AnswerWhenFinished(OrthancPluginRestOutput* output, const std::string& jobId)
+    // content, or its failure with the status its error kind maps to.
+    void AnswerWhenFinished(OrthancPluginRestOutput* output, const DiscPlugin::Submitted& job)
     {
-      for (;;)
+      job.outcome->Wait();
+      if (job.outcome->Succeeded())
       {
-        Json::Value job;
-        if (!RestGetJsonIfExists(job, "/jobs/" + jobId))
-        {
-          throw OrthancError(OrthancPluginErrorCode_InternalError, "job " + jobId + " disappeared");
-        }
-        const std::string state = job["State"].asString();
-        if (state == "Success")
-        {
-          AnswerJson(output, job["Content"]);
-          return;
-        }
-        if (state == "Failure")
-        {
-          const Json::Value& content = job["Content"];
-          const std::string kind = content["ErrorKind"].asString();
-          const uint16_t status = kind == "BadInput" || kind == "BadParameter" ? 400 : 500;
-          const std::string message = content.isMember("Error") ? content["Error"].asString()
-                                                                : job["ErrorDescription"].asString();
-          AnswerError(output, status, "Job " + jobId + " failed: " + message);
-          return;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        AnswerJson(output, job.outcome->Content());
+        return;
       }
+      AnswerError(output, HttpStatusOf(job.outcome->Kind()), "Job " + job.jobId + " failed: " + job.outcome->Message());
     }
 
     Json::Value QueueStatus()
@@ -66,15 +47,15 @@ namespace disc
     DiscPlugin& plugin = GetPlugin();
     const RegistrationRequest registration =
       ParseRegistrationRequest(request.Body(), plugin.GetStore(), plugin.GetConfiguration());
-    const std::string id = plugin.Submit(registration, false);
+    const DiscPlugin::Submitted job = plugin.Submit(registration, false);
     if (registration.synchronous)
     {
-      AnswerWhenFinished(request.output, id);
+      AnswerWhenFinished(request.output, job);
       return;
     }
     Json::Value answer(Json::objectValue);
-    answer["ID"] = id;
-    answer["Path"] = "/jobs/" + id;
+    answer["ID"] = job.jobId;
+    answer["Path"] = "/jobs/" + job.jobId;
     AnswerJson(request.output, answer);
   }
 
@@ -121,7 +102,7 @@ namespace disc
     Json::Value series;
     if (!RestGetJsonIfExists(series, "/series/" + id))
     {
-      throw NotFound("Unknown series: " + id);
+      throw Exception(ErrorKind::NotFound, "Unknown series: " + id);
     }
     AnswerJson(request.output, GetPlugin().GetRegistry().ForSeries(id));
   }

@@ -1,10 +1,11 @@
 #pragma once
 // Every REST handler of the plugin goes through RestCallback<Handler>: exceptions never cross
-// the C boundary; bad requests become HTTP 400 (unknown resources 404) with a JSON body
-// {"HttpStatus", "Message"} naming the problem, anything else HTTP 500 and a log line.
+// the C boundary; a disc::Exception is answered with HttpStatusOf its kind (400 for bad
+// requests, 404 for unknown resources) and a JSON body {"HttpStatus", "Message"} naming the
+// problem; anything else is HTTP 500 and a log line.
 #include "Exception.h"
+#include "HttpStatus.h"
 #include "OrthancApi.h"
-#include "RegistrationRequest.h"
 
 #include <json/value.h>
 
@@ -14,15 +15,6 @@
 namespace disc
 {
   // The resource in the URI does not exist (404).
-  class NotFound : public std::runtime_error
-  {
-  public:
-    explicit NotFound(const std::string& message) :
-      std::runtime_error(message)
-    {
-    }
-  };
-
   struct RestRequest
   {
     OrthancPluginRestOutput* output;
@@ -52,22 +44,14 @@ namespace disc
       }
       Handler(RestRequest{output, http});
     }
-    catch (const BadRequest& e)
-    {
-      AnswerError(output, 400, e.what());
-    }
-    catch (const NotFound& e)
-    {
-      AnswerError(output, 404, e.what());
-    }
     catch (const Exception& e)
     {
-      const bool clientSide = e.GetKind() == ErrorKind::BadInput || e.GetKind() == ErrorKind::BadParameter;
-      if (!clientSide)
+      const uint16_t status = HttpStatusOf(e.GetKind());
+      if (status >= 500)
       {
         LogError(e.what());
       }
-      AnswerError(output, clientSide ? 400 : 500, e.what());
+      AnswerError(output, status, e.what());
     }
     catch (const std::exception& e)
     {

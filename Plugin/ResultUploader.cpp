@@ -32,9 +32,9 @@ namespace disc
         // AlreadyStored would mean a UID collision with an existing object: never ours to keep.
         if (answer["Status"].asString() != "Success")
         {
-          throw OrthancError(OrthancPluginErrorCode_Plugin, "Orthanc did not store the result instance " +
-                                                              instance.sopInstanceUid + " (" +
-                                                              answer["Status"].asString() + ")");
+          throw Exception(ErrorKind::Server, "Orthanc did not store the result instance " +
+                          instance.sopInstanceUid + " (" +
+                          answer["Status"].asString() + ")");
         }
         stored_.push_back(answer["ID"].asString());
         if (instanceId != nullptr)
@@ -55,7 +55,7 @@ namespace disc
     };
   }
 
-  UploadedResults UploadResults(const RegistrationTaskOutput& output)
+  UploadedResults UploadResults(const DicomOutputs& output)
   {
     UploadedResults results;
     Upload upload;

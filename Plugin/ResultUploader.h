@@ -2,7 +2,7 @@
 // Stores a registration's outputs in Orthanc through POST /instances, all or nothing: when one
 // upload fails, the instances already stored by this call are deleted again (they are new
 // objects of ours; source instances are never touched).
-#include "RegistrationTask.h"
+#include "CaseWriting.h"
 
 #include <optional>
 #include <string>
@@ -18,6 +18,6 @@ namespace disc
     std::optional<std::string> structureSetSeries;
   };
 
-  // Throws OrthancError naming the object that could not be stored (after the rollback).
-  UploadedResults UploadResults(const RegistrationTaskOutput& output);
+  // Throws Exception(Server) naming the object that could not be stored (after the rollback).
+  UploadedResults UploadResults(const DicomOutputs& output);
 }

@@ -157,27 +157,6 @@ namespace disc
       return label.At(index[0], index[1], index[2]) != 0;
     }
 
-    Mat3 Inverse(const Mat3& m)
-    {
-      const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) -
-                         m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
-                         m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
-      if (std::abs(det) < 1e-12)
-      {
-        throw Exception(ErrorKind::BadInput, "the CBCT to CT transform is singular");
-      }
-      Mat3 inverse{};
-      for (int r = 0; r < 3; r++)
-      {
-        for (int c = 0; c < 3; c++)
-        {
-          const int r1 = (c + 1) % 3, r2 = (c + 2) % 3, c1 = (r + 1) % 3, c2 = (r + 2) % 3;
-          inverse[r][c] = (m[r1][c1] * m[r2][c2] - m[r1][c2] * m[r2][c1]) / det;
-        }
-      }
-      return inverse;
-    }
-
     double LongestDisplacement(const DisplacementField& field)
     {
       double longest = 0;
@@ -288,7 +267,12 @@ namespace disc
     {
       return warped;
     }
-    const Mat3 inverse = Inverse(cbctToCt.matrix);
+    const std::optional<Mat3> inverted = Inverse(cbctToCt.matrix);
+    if (!inverted)
+    {
+      throw Exception(ErrorKind::BadInput, "the CBCT to CT transform is singular");
+    }
+    const Mat3& inverse = *inverted;
     const Vec3 back = Affine(inverse, {{0, 0, 0}}, cbctToCt.translation);
     if (!MapBox(ct, ctFirst, ctLast, inverse, {{-back[0], -back[1], -back[2]}}, longest, grid, gridFirst, gridLast,
                 first, last))

@@ -3,7 +3,7 @@
 // the CBCT point x (a voxel centre of the field's grid) samples the CT label at R(x + u(x)), where
 // u is the engine's pull-convention field and R the rigid CBCT -> CT transform.
 #include "Volume.h"
-#include "itk/RigidTransform.h"
+#include "RigidTransform.h"
 
 namespace disc
 {

@@ -1,6 +1,6 @@
-# disc_itk: the ITK layer beside the core (image I/O, rigid registration, resampling) and the
-# CT -> CBCT pipeline the CLI and the plugin run. ITK types stay in the .cpp files and the
-# private ItkBridge.h, so users of the public headers never compile ITK templates.
+# disc_itk: the ITK adapters beside the core: image I/O, rigid registration, resampling. ITK
+# types stay in the .cpp files and the private ItkBridge.h, so users of the public headers
+# never compile ITK templates.
 if(NOT DISC_WITH_ITK)
   return()
 endif()
@@ -14,12 +14,8 @@ include(${ITK_USE_FILE})
 add_library(disc_itk STATIC
   ItkBridge.cpp
   ItkImageIo.cpp
-  ImageStatistics.cpp
-  RigidTransform.cpp
-  MaskErosion.cpp
   RigidRegistration.cpp
   Resampling.cpp
-  CtCbctPipeline.cpp
 )
 target_include_directories(disc_itk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(disc_itk PUBLIC disc_core PRIVATE ${ITK_LIBRARIES})

@@ -2,6 +2,7 @@
 
 #include "Exception.h"
 #include "ImageStatistics.h"
+#include "IndexBox.h"
 #include "ItkBridge.h"
 
 #include <itkCommand.h>
@@ -107,25 +108,12 @@ namespace disc
       return out;
     }
 
-    bool Cancelled(const RigidObservers& observers)
-    {
-      return observers.cancel && observers.cancel->load();
-    }
-
-    void Log(const RigidObservers& observers, const std::string& message)
-    {
-      if (observers.log)
-      {
-        observers.log(LogLevel::Info, message);
-      }
-    }
-
     // The starting transform (centred on the fixed body centroid) and its name.
     Transform::Pointer ChooseStart(const Image& fixedImage, const Mask* fixedMask,
                                    const std::array<float, 2>& fixedWindow, const Image& movingImage,
                                    const std::array<float, 2>& movingWindow,
                                    const ItkImage::Pointer& coarseFixed, const ItkImage::Pointer& moving,
-                                   const SpatialMask::Pointer& mask, int bins, const RigidObservers& observers,
+                                   const SpatialMask::Pointer& mask, int bins, const RunContext& context,
                                    std::string& initialization)
     {
       // The starting point: already in one frame, body centroids, or grid centres.
@@ -165,7 +153,7 @@ namespace disc
         std::ostringstream line;
         line << "rigid start " << candidate.name << ": translation " << candidate.translation[0] << ", "
              << candidate.translation[1] << ", " << candidate.translation[2] << " mm, MI " << value;
-        Log(observers, line.str());
+        context.Log(LogLevel::Info, line.str());
       }
       // Gradient descent has a capture range of a few voxels of the coarsest level; set-up errors
       // of a few centimetres are found by a search on a grid of translations around the best start.
@@ -186,7 +174,7 @@ namespace disc
         std::ostringstream line;
         line << "rigid start after the translation search: " << bestTranslation[0] << ", " << bestTranslation[1]
              << ", " << bestTranslation[2] << " mm, MI " << best;
-        Log(observers, line.str());
+        context.Log(LogLevel::Info, line.str());
       }
       if (!transform)
       {
@@ -198,7 +186,7 @@ namespace disc
   }
 
   RigidResult RegisterRigid(const Image& fullFixed, const Mask* fullMask, const Image& movingImage,
-                            const RigidParams& params, const RigidObservers& observers)
+                            const RigidParams& params, const RunContext& context)
   {
     const auto start = std::chrono::steady_clock::now();
     // Only the mask's bounding box matters (a CBCT's field of view may fill a small part of
@@ -229,7 +217,7 @@ namespace disc
     RigidResult result;
     const Transform::Pointer transform =
       ChooseStart(fixedImage, fixedMask, fixedWindow, movingImage, movingWindow, shrink->GetOutput(), moving,
-                  mask, params.histogramBins, observers, result.initialization);
+                  mask, params.histogramBins, context, result.initialization);
 
     auto metric = Metric::New();
     metric->SetNumberOfHistogramBins(params.histogramBins);
@@ -314,21 +302,18 @@ namespace disc
       const int level = static_cast<int>(method->GetCurrentLevel());
       const int iteration = static_cast<int>(optimizer->GetCurrentIteration()) + 1;
       result.iterationsPerLevel.back() = iteration;
-      if (Cancelled(observers))
+      if (context.IsCancelled())
       {
         optimizer->StopOptimization();
         return;
       }
-      if (observers.progress)
+      double done = 0;
+      for (int l = 0; l < level; l++)
       {
-        double done = 0;
-        for (int l = 0; l < level; l++)
-        {
-          done += levelWeight[l];
-        }
-        done += levelWeight[level] * iteration / params.iterationsPerLevel;
-        observers.progress(done / totalWeight, level, iteration);
+        done += levelWeight[l];
       }
+      done += levelWeight[level] * iteration / params.iterationsPerLevel;
+      context.Report(Stage::Rigid, done / totalWeight, level, iteration);
     });
 
     try
@@ -339,7 +324,7 @@ namespace disc
     {
       throw Exception(ErrorKind::BadInput, "rigid registration failed: " + OneLine(e.GetDescription()));
     }
-    if (Cancelled(observers))
+    if (context.IsCancelled())
     {
       throw Exception(ErrorKind::Cancelled, "cancelled during the rigid registration");
     }
@@ -352,7 +337,7 @@ namespace disc
          << ", " << result.transform.translation[1] << ", " << result.transform.translation[2]
          << " mm, rotation " << result.transform.RotationAngleDegrees() << " deg, MI " << result.metricValue
          << ", " << result.seconds << " s";
-    Log(observers, line.str());
+    context.Log(LogLevel::Info, line.str());
     return result;
   }
 }

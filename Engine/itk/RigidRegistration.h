@@ -1,13 +1,11 @@
 #pragma once
 // Rigid pre-alignment of the CT (moving) to the CBCT (fixed) with ITK: a versor rigid transform,
 // Mattes mutual information and a multi-resolution schedule (shrink 2^(levels-1) .. 1).
-#include "Log.h"
 #include "Params.h"
 #include "RigidTransform.h"
+#include "RunContext.h"
 #include "Volume.h"
 
-#include <atomic>
-#include <functional>
 #include <string>
 #include <vector>
 
@@ -22,16 +20,6 @@ namespace disc
     double seconds = 0;
   };
 
-  // fraction 0..1 of the rigid stage, the level (0 = coarsest) and its iteration.
-  using RigidProgressCallback = std::function<void(double fraction, int level, int iteration)>;
-
-  struct RigidObservers
-  {
-    LogSink log;
-    RigidProgressCallback progress;
-    const std::atomic<bool>* cancel = nullptr;  // checked every iteration: throws Exception(Cancelled)
-  };
-
   // `fixedMask` (optional, on the fixed grid) limits the metric to the CBCT's field of view.
   // The optimisation (gradient descent with a line search, steps of at most a voxel of each
   // level) starts from the best, by the metric on the coarsest grid, of three candidates: the
@@ -39,6 +27,7 @@ namespace disc
   // centroids, and of the grid centres (frames far apart); then of translations up to +-20 mm
   // around it (set-up errors beyond the descent's capture range). Each level samples
   // params.samplingFraction of its voxels, but at least 20000 inside the mask where it can.
+  // Reports Stage::Rigid; throws Exception(Cancelled) once the context's flag is raised.
   RigidResult RegisterRigid(const Image& fixed, const Mask* fixedMask, const Image& moving,
-                            const RigidParams& params, const RigidObservers& observers);
+                            const RigidParams& params, const RunContext& context);
 }

@@ -87,7 +87,7 @@ namespace disc
                          : CreateBackend(device, LogSink());
         DeformableRegistration registration(params, *backend);
         const auto start = std::chrono::steady_clock::now();
-        summary.result = registration.Run(inputs);
+        summary.result = registration.Run(inputs, RunContext());
         const double wall =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (runs == repeat || r > 0)

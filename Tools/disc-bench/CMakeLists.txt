@@ -10,7 +10,7 @@ add_executable(disc-bench
   BenchRuns.cpp
   KernelBandwidth.cpp
 )
-target_link_libraries(disc-bench PRIVATE disc_core disc_testbed disc_cli CUDA::cudart)
+target_link_libraries(disc-bench PRIVATE disc_backends disc_core disc_testbed disc_cli CUDA::cudart)
 target_compile_options(disc-bench PRIVATE -Wall -Wextra)
 
 if(DISC_WITH_ITK)

@@ -9,6 +9,6 @@ add_executable(disc-register
   CommandLine.cpp
   Summary.cpp
 )
-target_link_libraries(disc-register PRIVATE disc_itk disc_cli disc_params_json jsoncpp_lib)
+target_link_libraries(disc-register PRIVATE disc_pipeline disc_cli disc_json jsoncpp_lib)
 target_compile_options(disc-register PRIVATE -Wall -Wextra)
 install(TARGETS disc-register RUNTIME DESTINATION bin)

@@ -2,9 +2,11 @@
 
 #include "Exception.h"
 #include "NumberOption.h"
+#include "ParamTable.h"
 
 #include <functional>
 #include <sstream>
+#include <type_traits>
 #include <vector>
 
 namespace disc
@@ -40,6 +42,7 @@ namespace disc
       return {{ParseInt(option, parts[0]), ParseInt(option, parts[1]), ParseInt(option, parts[2])}};
     }
 
+    // The tool's own options; every registration parameter comes from the parameter table.
     struct Option
     {
       const char* name;
@@ -48,7 +51,7 @@ namespace disc
       std::function<void(CommandLine&, const std::string& option, const std::string& value)> apply;
     };
 
-    const std::vector<Option>& Options()
+    const std::vector<Option>& ToolOptions()
     {
       using C = CommandLine;
       using S = const std::string&;
@@ -69,58 +72,55 @@ namespace disc
         {"--write-ab", nullptr, "also write the a and b maps of the last iteration",
          [](C& c, S, S) { c.writeAb = true; }},
         {"--quiet", nullptr, "no log or progress on stderr", [](C& c, S, S) { c.quiet = true; }},
-        {"--mode", "disc|demons", "DISC (default) or plain double-force demons",
-         [](C& c, S, S v) { c.params.mode = ParseMode(v); }},
-        {"--force", "double|passive|active", "demons force (default double)",
-         [](C& c, S, S v) { c.params.force = ParseForceType(v); }},
-        {"--device", "auto|cpu|cuda", "back end (default auto: CUDA when usable)",
-         [](C& c, S, S v) { c.params.device = ParseDeviceChoice(v); }},
-        {"--levels", "N", "pyramid levels (default 2)", [](C& c, S o, S v) { c.params.levels = ParseInt(o, v); }},
-        {"--max-iterations", "N", "maximum iterations per level (default 300)",
-         [](C& c, S o, S v) { c.params.maxIterationsPerLevel = ParseInt(o, v); }},
-        {"--stop-epsilon", "E", "stop when l(k-window) - l(k) <= E (default 1e-4)",
-         [](C& c, S o, S v) { c.params.stopEpsilon = ParseDouble(o, v); }},
-        {"--stop-window", "N", "window of the stopping rule (default 10)",
-         [](C& c, S o, S v) { c.params.stopWindow = ParseInt(o, v); }},
-        {"--sigma", "S", "Gaussian field smoothing, voxels (default 3)",
-         [](C& c, S o, S v) { c.params.smoothingSigma = ParseDouble(o, v); }},
-        {"--diff-threshold", "HU", "no demons force where |Im - Is| is below this (default 1)",
-         [](C& c, S o, S v) { c.params.intensityDifferenceThreshold = ParseDouble(o, v); }},
-        {"--no-global-shift", nullptr, "skip the global mean HU shift of the CBCT",
-         [](C& c, S, S) { c.params.globalShift = false; }},
-        {"--patch-radius", "R|RX,RY,RZ", "half-size of the a,b patch (default 1: 3x3x3)",
-         [](C& c, S o, S v) { c.params.patchRadius = ToTriplet(o, v); }},
-        {"--fill-radius", "R|RX,RY,RZ", "half-size of the fill neighbourhood (default 3,3,1: 7x7x3)",
-         [](C& c, S o, S v) { c.params.fillRadius = ToTriplet(o, v); }},
-        {"--fill-h", "H", "h of the fill weights, HU (default 100)",
-         [](C& c, S o, S v) { c.params.fillH = ParseDouble(o, v); }},
-        {"--hu0", "HU", "mask threshold |Im - Is| (default max(2 dHU, hu0-floor))",
-         [](C& c, S o, S v) { c.params.hu0 = ParseDouble(o, v); }},
-        {"--hu0-floor", "HU", "lowest derived HU0 (default 50)",
-         [](C& c, S o, S v) { c.params.hu0Floor = ParseDouble(o, v); }},
-        {"--a-min", "A", "lowest accepted a (default a-min-factor x median a)",
-         [](C& c, S o, S v) { c.params.aMin = ParseDouble(o, v); }},
-        {"--a-max", "A", "highest accepted a (default a-max-factor x median a)",
-         [](C& c, S o, S v) { c.params.aMax = ParseDouble(o, v); }},
-        {"--a-min-factor", "F", "a_min / median(a) (default 0.5)",
-         [](C& c, S o, S v) { c.params.aMinFactor = ParseDouble(o, v); }},
-        {"--a-max-factor", "F", "a_max / median(a) (default 1.5)",
-         [](C& c, S o, S v) { c.params.aMaxFactor = ParseDouble(o, v); }},
-        {"--cbct-padding", "V", "CBCT value outside its field of view (default: its minimum)",
-         [](C& c, S o, S v) { c.params.cbctPaddingValue = ParseDouble(o, v); }},
-        {"--no-rigid", nullptr, "skip the rigid pre-alignment (images already aligned)",
-         [](C& c, S, S) { c.params.rigid.enabled = false; }},
-        {"--rigid-levels", "N", "rigid resolution levels (default 3)",
-         [](C& c, S o, S v) { c.params.rigid.levels = ParseInt(o, v); }},
-        {"--rigid-iterations", "N", "rigid iterations per level (default 200)",
-         [](C& c, S o, S v) { c.params.rigid.iterationsPerLevel = ParseInt(o, v); }},
-        {"--rigid-sampling", "F", "share of voxels sampled by the metric (default 0.05)",
-         [](C& c, S o, S v) { c.params.rigid.samplingFraction = ParseDouble(o, v); }},
-        {"--rigid-bins", "N", "Mattes MI histogram bins (default 50)",
-         [](C& c, S o, S v) { c.params.rigid.histogramBins = ParseInt(o, v); }},
+        {"--parameter-table", nullptr, "print the parameter table as Markdown (the README's) and exit",
+         [](C& c, S, S) { c.parameterTable = true; }},
         {"--help", nullptr, "this text", [](C& c, S, S) { c.help = true; }},
       };
       return options;
+    }
+
+    // Sets the parameter whose option is `option`; false when no parameter has it.
+    // `next` yields the option's value (and fails when there is none).
+    bool ApplyParameterOption(RegistrationParams& params, const std::string& option,
+                              const std::function<std::string(const char* placeholder)>& next)
+    {
+      bool matched = false;
+      VisitParameters(params, [&](const ParamKey& key, auto& field, const Range&) {
+        using T = std::decay_t<decltype(field)>;
+        if (matched || option != key.option)
+        {
+          return;
+        }
+        matched = true;
+        if constexpr (std::is_same_v<T, bool>)
+        {
+          field = false;  // the table's flags turn an option off
+        }
+        else if constexpr (std::is_same_v<T, int>)
+        {
+          field = ParseInt(option, next(key.value));
+        }
+        else if constexpr (std::is_same_v<T, double>)
+        {
+          field = ParseDouble(option, next(key.value));
+        }
+        else if constexpr (std::is_same_v<T, std::array<int, 3>>)
+        {
+          field = ToTriplet(option, next(key.value));
+        }
+        else
+        {
+          ParseInto(next(key.value), field);
+        }
+      });
+      return matched;
+    }
+
+    void AddHelpLine(std::ostringstream& text, const std::string& name, const char* value, const std::string& help)
+    {
+      std::string head = "  " + name + (value ? std::string(" ") + value : "");
+      head.resize(std::max<size_t>(head.size() + 1, 34), ' ');
+      text << head << help << "\n";
     }
   }
 
@@ -130,30 +130,31 @@ namespace disc
     for (int i = 1; i < argc; i++)
     {
       const std::string argument = argv[i];
-      const Option* match = nullptr;
-      for (const auto& option : Options())
+      auto next = [&](const char* placeholder) -> std::string {
+        if (i + 1 >= argc)
+        {
+          Fail(argument + " needs a value (" + placeholder + ")");
+        }
+        return argv[++i];
+      };
+      const Option* tool = nullptr;
+      for (const auto& option : ToolOptions())
       {
         if (argument == option.name)
         {
-          match = &option;
+          tool = &option;
         }
       }
-      if (!match)
+      if (tool)
+      {
+        tool->apply(line, argument, tool->value ? next(tool->value) : std::string());
+      }
+      else if (!ApplyParameterOption(line.params, argument, next))
       {
         Fail("unknown argument \"" + argument + "\" (see --help)");
       }
-      std::string value;
-      if (match->value)
-      {
-        if (i + 1 >= argc)
-        {
-          Fail(argument + " needs a value (" + match->value + ")");
-        }
-        value = argv[++i];
-      }
-      match->apply(line, argument, value);
     }
-    if (line.help)
+    if (line.help || line.parameterTable)
     {
       return line;
     }
@@ -172,12 +173,16 @@ namespace disc
          << "Registers the planning CT to the CBCT (rigid, then DISC or demons) and writes, in DIR:\n"
          << "field, deformed-ct, corrected-cbct, valid-mask (and a, b) volumes and summary.json.\n"
          << "The field maps each CBCT voxel x to the CT point x + v(x) (LPS mm, ITK convention).\n\n";
-    for (const auto& option : Options())
+    for (const auto& option : ToolOptions())
     {
-      std::string head = std::string("  ") + option.name + (option.value ? std::string(" ") + option.value : "");
-      head.resize(std::max<size_t>(head.size() + 1, 34), ' ');
-      text << head << option.help << "\n";
+      AddHelpLine(text, option.name, option.value, option.help);
     }
+    text << "\nRegistration parameters (the keys of orthanc.json's \"Parameters\" in brackets):\n";
+    const RegistrationParams defaults;
+    VisitParameters(defaults, [&](const ParamKey& key, const auto&, const Range&) {
+      AddHelpLine(text, key.option, key.value,
+                  std::string(key.help) + " (" + key.key + ", default " + ValueText(defaults, key.key) + ")");
+    });
     return text.str();
   }
 }

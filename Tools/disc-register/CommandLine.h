@@ -1,6 +1,6 @@
 #pragma once
 // The arguments of disc-register: input and output paths, output options, and every field of
-// disc::RegistrationParams as a --option.
+// disc::RegistrationParams as the --option the parameter table (ParamTable.h) gives it.
 #include "Params.h"
 
 #include <string>
@@ -16,6 +16,7 @@ namespace disc
     bool writeAb = false;
     bool quiet = false;
     bool help = false;
+    bool parameterTable = false;
     RegistrationParams params;
   };
 

@@ -88,7 +88,7 @@ namespace disc
   }
 
   Json::Value MakeSummary(const CommandLine& line, const Geometry& ct, const Geometry& cbct,
-                          const CtCbctResult& result, const std::map<std::string, double>& timings,
+                          const CaseResult& result, const std::map<std::string, double>& timings,
                           const std::map<std::string, std::string>& outputs)
   {
     Json::Value out;

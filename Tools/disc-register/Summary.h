@@ -2,7 +2,7 @@
 // summary.json of a disc-register run: inputs, parameters, the rigid result, the deformable
 // result with its per-iteration convergence log, timings and the files written.
 #include "CommandLine.h"
-#include "CtCbctPipeline.h"
+#include "RegisterCase.h"
 #include "ParamsJson.h"
 
 #include <json/value.h>
@@ -15,7 +15,7 @@ namespace disc
   Json::Value GeometryToJson(const Geometry& geometry);
 
   Json::Value MakeSummary(const CommandLine& line, const Geometry& ct, const Geometry& cbct,
-                          const CtCbctResult& result, const std::map<std::string, double>& timings,
+                          const CaseResult& result, const std::map<std::string, double>& timings,
                           const std::map<std::string, std::string>& outputs);
 
   // Throws disc::Exception(BadInput) when the file cannot be written.

@@ -1,9 +1,10 @@
 // disc-register: CT -> CBCT registration (rigid, then DISC or demons) on image files or DICOM
 // series folders. Errors are one line on stderr: exit 2 for bad arguments, 1 for anything else.
 #include "CommandLine.h"
-#include "CtCbctPipeline.h"
 #include "Exception.h"
 #include "ItkImageIo.h"
+#include "ParamTable.h"
+#include "RegisterCase.h"
 #include "Summary.h"
 
 #include <chrono>
@@ -90,27 +91,31 @@ namespace disc
       const Image cbct = ReadImage(line.cbct);
       seconds["read"] = SecondsSince(step);
 
-      CtCbctPipeline pipeline(line.params);
-      pipeline.SetLogSink(log);
       int lastPercent = -1;
-      std::string lastStage;
+      Stage lastStage = Stage::Decode;
+      const ProgressPlan plan({Stage::Rigid, Stage::Resample, Stage::Deformable});
+      ProgressSink progress;
       if (!line.quiet)
       {
-        pipeline.SetProgressCallback([&](const PipelineProgress& p) {
-          const int percent = static_cast<int>(p.fraction * 100);
+        progress = [&](const Progress& p) {
+          const int percent = static_cast<int>(plan.Overall(p) * 100);
           if (p.stage != lastStage || percent >= lastPercent + 5)
           {
-            std::cerr << "progress " << percent << "% (" << p.stage << ", level " << p.level << ")\n";
+            std::cerr << "progress " << percent << "% (" << ToString(p.stage) << ", level " << p.level << ")\n";
             lastPercent = percent;
             lastStage = p.stage;
           }
-        });
+        };
       }
-      const CtCbctResult result = pipeline.Run(ct, cbct);
-      seconds["rigid"] = result.rigid.seconds;
-      seconds["resample"] = result.resampleSeconds;
+      CaseInput input;
+      input.ct = &ct;
+      input.cbct = &cbct;
+      input.params = line.params;
+      const CaseResult result = RegisterCase(input, RunContext(log, progress, nullptr));
+      seconds["rigid"] = result.seconds.Of(Stage::Rigid);
+      seconds["resample"] = result.seconds.Of(Stage::Resample);
       seconds["deformable"] = result.registration.seconds;
-      seconds["pipeline"] = result.seconds;
+      seconds["pipeline"] = result.totalSeconds;
 
       step = std::chrono::steady_clock::now();
       fs::create_directories(line.out);
@@ -164,6 +169,11 @@ int main(int argc, char* argv[])
   if (line.help)
   {
     std::cout << disc::Usage();
+    return 0;
+  }
+  if (line.parameterTable)
+  {
+    std::cout << disc::ParametersMarkdownTable();
     return 0;
   }
   try

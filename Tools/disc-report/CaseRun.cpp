@@ -1,7 +1,6 @@
 #include "CaseRun.h"
 
 #include "CannyEdges.h"
-#include "CtCbctPipeline.h"
 #include "FieldMetrics.h"
 #include "Pictures.h"
 #include "PngWriter.h"
@@ -54,11 +53,11 @@ namespace disc
     }
   }
 
-  MethodRun SummariseRun(const std::string& name, const CtCbctResult& result)
+  MethodRun SummariseRun(const std::string& name, const CaseResult& result)
   {
     MethodRun run;
     run.name = name;
-    run.seconds = result.seconds;
+    run.seconds = result.totalSeconds;
     run.deformableSeconds = result.registration.seconds;
     run.iterationsPerLevel = result.registration.iterationsPerLevel;
     run.backend = result.registration.backend;
@@ -86,14 +85,19 @@ namespace disc
       params.mode = mode;
       const std::string name = mode == Mode::Disc ? "DISC" : "demons";
       log(LogLevel::Info, tag + ": registering with " + name);
-      CtCbctPipeline pipeline(params);
-      pipeline.SetLogSink([&](LogLevel level, const std::string& m) {
-        if (level != LogLevel::Info)
-        {
-          log(level, tag + " " + name + ": " + m);
-        }
-      });
-      CtCbctResult r = pipeline.Run(c.ct, c.cbct);
+      const RunContext context(
+        [&](LogLevel level, const std::string& m) {
+          if (level != LogLevel::Info)
+          {
+            log(level, tag + " " + name + ": " + m);
+          }
+        },
+        nullptr, nullptr);
+      CaseInput input;
+      input.ct = &c.ct;
+      input.cbct = &c.cbct;
+      input.params = params;
+      CaseResult r = RegisterCase(input, context);
       outcome.runs.push_back(SummariseRun(name, r));
       MethodResult m;
       m.name = name;

@@ -1,11 +1,10 @@
 #pragma once
 // One case of the report: simulate, register with DISC and with plain demons through the CT-CBCT
 // pipeline, score both against the truth, and draw the pictures.
-#include "CtCbctPipeline.h"
 #include "Evaluation.h"
 #include "Log.h"
+#include "RegisterCase.h"
 #include "ReportOptions.h"
-#include "RigidRegistration.h"
 
 #include <string>
 #include <vector>
@@ -23,7 +22,7 @@ namespace disc
   };
 
   // The timings, iterations, back end and rigid result of one pipeline run.
-  MethodRun SummariseRun(const std::string& name, const CtCbctResult& result);
+  MethodRun SummariseRun(const std::string& name, const CaseResult& result);
 
   struct Figure
   {

@@ -1,7 +1,7 @@
 #include "RealCaseRun.h"
 
 #include "CannyEdges.h"
-#include "CtCbctPipeline.h"
+#include "RegisterCase.h"
 #include "DicomFiles.h"
 #include "Exception.h"
 #include "ItkImageIo.h"
@@ -132,33 +132,37 @@ namespace disc
     const StructureSet ctStructures = ReadOnlyRtStruct(root / "rtstruct-planning-ct");
     const StructureSet cbctStructures = ReadOnlyRtStruct(root / "rtstruct-cbct-cb07");
 
-    std::vector<CtCbctResult> results;
+    std::vector<CaseResult> results;
     for (Mode mode : {Mode::Disc, Mode::Demons})
     {
       RegistrationParams params = options.params;
       params.mode = mode;
       const std::string name = mode == Mode::Disc ? "DISC" : "demons";
       log(LogLevel::Info, "real case: registering with " + name);
-      CtCbctPipeline pipeline(params);
-      results.push_back(pipeline.Run(ct, cbct));
-      const CtCbctResult& r = results.back();
+      CaseInput input;
+      input.ct = &ct;
+      input.cbct = &cbct;
+      input.ctStructures = &ctStructures.structures;
+      input.params = params;
+      results.push_back(RegisterCase(input, RunContext()));
+      const CaseResult& r = results.back();
       outcome.runs.push_back(SummariseRun(name, r));
     }
-    const CtCbctResult& disc = results[0];
-    const CtCbctResult& demons = results[1];
+    const CaseResult& disc = results[0];
+    const CaseResult& demons = results[1];
     const Mask& valid = disc.valid;
     outcome.validShare = static_cast<double>(Count(valid)) / valid.voxels.size();
 
-    // Propagation as the product does it (rasterise on the CT, pull through R(x + u(x)), re-contour
-    // on the CBCT), then the propagated and the expert contours filled on the CBCT grid.
+    // The structures as the product propagates them (RegisterCase: rasterise on the CT, pull
+    // through R(x + u(x)), re-contour on the CBCT), and through the rigid stage alone; then the
+    // propagated and the expert contours filled on the CBCT grid.
     const Geometry& grid = cbct.geometry;
-    DisplacementField zero(grid);
-    const DisplacementField* fields[3] = {&zero, &demons.registration.field, &disc.registration.field};
-    const RigidTransform* rigids[3] = {&disc.rigid.transform, &demons.rigid.transform, &disc.rigid.transform};
+    const DisplacementField zero(grid);
     for (const auto& expert : cbctStructures.structures)
     {
-      for (const auto& planned : ctStructures.structures)
+      for (size_t n = 0; n < ctStructures.structures.size(); n++)
       {
+        const Structure& planned = ctStructures.structures[n];
         if (OrganKey(planned.name) != OrganKey(expert.name))
         {
           continue;
@@ -167,10 +171,11 @@ namespace disc
         s.ctName = planned.name;
         s.cbctName = expert.name;
         const Mask reference = And(RasterizeContours(expert.contours, grid), valid);
+        const Structure propagated[3] = {PropagateStructure(planned, ct.geometry, zero, disc.rigid.transform),
+                                         demons.structures[n], disc.structures[n]};
         for (int m = 0; m < 3; m++)
         {
-          Structure propagated = PropagateStructure(planned, ct.geometry, *fields[m], *rigids[m]);
-          const Mask estimate = And(RasterizeContours(propagated.contours, grid), valid);
+          const Mask estimate = And(RasterizeContours(propagated[m].contours, grid), valid);
           s.dice[m] = Dice(estimate, reference);
           s.hd95[m] = Hausdorff95(estimate, reference);
         }

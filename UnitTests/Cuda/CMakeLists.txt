@@ -7,6 +7,6 @@ add_executable(disc-cuda-tests
   CpuVsCudaTests.cpp
   CudaTestPair.cpp
 )
-target_link_libraries(disc-cuda-tests PRIVATE disc_core GTest::gtest_main)
+target_link_libraries(disc-cuda-tests PRIVATE disc_backends disc_cuda disc_core GTest::gtest_main)
 target_compile_options(disc-cuda-tests PRIVATE -Wall -Wextra)
 gtest_discover_tests(disc-cuda-tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)

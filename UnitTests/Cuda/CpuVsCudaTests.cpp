@@ -308,8 +308,8 @@ namespace disc
     {
       const RegistrationInputs inputs{&pair.cbct, &pair.ct, &pair.valid};
       Runs runs;
-      runs.cpu = DeformableRegistration(params, cpu).Run(inputs);
-      runs.cuda = DeformableRegistration(params, cuda).Run(inputs);
+      runs.cpu = DeformableRegistration(params, cpu).Run(inputs, RunContext());
+      runs.cuda = DeformableRegistration(params, cuda).Run(inputs, RunContext());
       return runs;
     }
 
@@ -391,8 +391,8 @@ namespace disc
       }
     });
     const RegistrationInputs inputs{&pair.cbct, &pair.ct, &pair.valid};
-    const RegistrationResult one = DeformableRegistration(params, *launched).Run(inputs);
-    const RegistrationResult two = DeformableRegistration(params, *graphs).Run(inputs);
+    const RegistrationResult one = DeformableRegistration(params, *launched).Run(inputs, RunContext());
+    const RegistrationResult two = DeformableRegistration(params, *graphs).Run(inputs, RunContext());
     EXPECT_TRUE(warnings.empty()) << warnings.front();  // the capture worked
     EXPECT_EQ(one.iterationsPerLevel, two.iterationsPerLevel);
     const Difference field = CompareFields(one.field, two.field);

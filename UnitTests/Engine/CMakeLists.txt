@@ -7,6 +7,7 @@ add_executable(disc-engine-tests
   FieldOfViewTests.cpp
   RegistrationTests.cpp
   CpuFallbackTests.cpp
+  RunContextTests.cpp
   SyntheticPair.cpp
 )
 target_include_directories(disc-engine-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -43,7 +43,7 @@ namespace
   {
     RegistrationResult result;
     std::vector<std::string> warnings;
-    int setups = 0;
+    int progressReports = 0;
   };
 
   Outcome RegisterOnFailingDevice(DeviceChoice device, ErrorKind failure)
@@ -56,14 +56,15 @@ namespace
     params.maxIterationsPerLevel = 5;
     FailingDevice backend(failure);
     Outcome outcome;
-    const LogSink log = [&](LogLevel level, const std::string& message) {
-      if (level == LogLevel::Warning)
-      {
-        outcome.warnings.push_back(message);
-      }
-    };
-    outcome.result = RegisterWithCpuFallback(params, backend, {&pair.cbct, &pair.ct, &pair.valid},
-                                             log, [&](DeformableRegistration&) { outcome.setups++; });
+    const RunContext context(
+      [&](LogLevel level, const std::string& message) {
+        if (level == LogLevel::Warning)
+        {
+          outcome.warnings.push_back(message);
+        }
+      },
+      [&](const Progress&) { outcome.progressReports++; }, nullptr);
+    outcome.result = RegisterWithCpuFallback(params, backend, {&pair.cbct, &pair.ct, &pair.valid}, context);
     return outcome;
   }
 }
@@ -72,7 +73,7 @@ TEST(CpuFallback, AutoReplacesAFailingDeviceByTheCpuAndSaysWhy)
 {
   const Outcome outcome = RegisterOnFailingDevice(DeviceChoice::Auto, ErrorKind::Device);
   EXPECT_EQ(outcome.result.backend, "cpu");
-  EXPECT_EQ(outcome.setups, 2);  // the rerun gets the caller's progress and cancel set-up too
+  EXPECT_GT(outcome.progressReports, 0);  // the rerun reports to the caller's context too
   ASSERT_EQ(outcome.warnings.size(), 1u);
   EXPECT_NE(outcome.warnings[0].find("not enough GPU memory"), std::string::npos);
   EXPECT_EQ(outcome.result.iterationsPerLevel.size(), 2u);

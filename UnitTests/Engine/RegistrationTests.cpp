@@ -20,7 +20,7 @@ namespace
     params.mode = mode;
     auto backend = CreateCpuBackend(2);
     DeformableRegistration registration(params, *backend);
-    return registration.Run({&pair.cbct, &pair.ct, &pair.valid});
+    return registration.Run({&pair.cbct, &pair.ct, &pair.valid}, RunContext());
   }
 
   double VoxelMm(const SyntheticPair& pair)
@@ -123,18 +123,20 @@ TEST(Registration, ReportsProgressAndStopsWhenCancelled)
   std::atomic<bool> cancel(false);
   double last = -1;
   bool monotonic = true;
-  registration.SetCancelFlag(&cancel);
-  registration.SetProgressCallback([&](const ProgressInfo& p) {
-    monotonic = monotonic && p.fraction >= last && p.fraction <= 1;
-    last = p.fraction;
-    if (p.iteration == 5)
-    {
-      cancel = true;
-    }
-  });
+  const RunContext context(
+    nullptr,
+    [&](const Progress& p) {
+      monotonic = monotonic && p.stage == Stage::Deformable && p.fraction >= last && p.fraction <= 1;
+      last = p.fraction;
+      if (p.iteration == 5)
+      {
+        cancel = true;
+      }
+    },
+    &cancel);
   try
   {
-    registration.Run({&pair.cbct, &pair.ct, &pair.valid});
+    registration.Run({&pair.cbct, &pair.ct, &pair.valid}, context);
     FAIL() << "not cancelled";
   }
   catch (const Exception& e)
@@ -153,12 +155,12 @@ TEST(Registration, RejectsInputsThatCannotBeRegistered)
 
   Image otherGrid = pair.ct;
   otherGrid.geometry.spacing[0] *= 2;
-  EXPECT_THROW(registration.Run({&pair.cbct, &otherGrid, &pair.valid}), Exception);
+  EXPECT_THROW(registration.Run({&pair.cbct, &otherGrid, &pair.valid}, RunContext()), Exception);
 
   const Mask nothing(pair.ct.geometry, 0);
   try
   {
-    registration.Run({&pair.cbct, &pair.ct, &nothing});
+    registration.Run({&pair.cbct, &pair.ct, &nothing}, RunContext());
     FAIL();
   }
   catch (const Exception& e)
@@ -183,7 +185,7 @@ TEST(Registration, InvalidVoxelsGetNoForceAndKeepTheirCbctValues)
   RegistrationParams params;
   auto backend = CreateCpuBackend(2);
   DeformableRegistration registration(params, *backend);
-  const RegistrationResult r = registration.Run({&pair.cbct, &pair.ct, &valid});
+  const RegistrationResult r = registration.Run({&pair.cbct, &pair.ct, &valid}, RunContext());
   for (size_t v = 0; v < valid.voxels.size(); v++)
   {
     if (!valid.voxels[v])

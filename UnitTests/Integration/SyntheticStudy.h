@@ -6,7 +6,7 @@
 #include "DicomTypes.h"
 #include "ImageSeriesWriter.h"
 #include "Volume.h"
-#include "contours/Structure.h"
+#include "Structure.h"
 
 #include <string>
 #include <vector>

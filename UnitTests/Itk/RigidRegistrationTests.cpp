@@ -48,9 +48,8 @@ namespace disc
     const RigidTransform pose = Pose({{4, -9, 15}}, {{0.3, 0.2, 0.932738}}, 6);
     const Pair pair = MakePair(pose);
     std::vector<double> fractions;
-    RigidObservers observers;
-    observers.progress = [&](double fraction, int, int) { fractions.push_back(fraction); };
-    const RigidResult result = RegisterRigid(pair.cbct, nullptr, pair.ct, TestParams(), observers);
+    const RunContext context(nullptr, [&](const Progress& p) { fractions.push_back(p.fraction); }, nullptr);
+    const RigidResult result = RegisterRigid(pair.cbct, nullptr, pair.ct, TestParams(), context);
 
     EXPECT_LT(MaxCornerDistance(result.transform, pose, pair.cbct.geometry), 1.0);
     EXPECT_EQ(result.iterationsPerLevel.size(), 3u);
@@ -94,12 +93,10 @@ namespace disc
   {
     const Pair pair = MakePair(Pose({{3, 0, 0}}, {{0, 0, 1}}, 0));
     std::atomic<bool> cancel{false};
-    RigidObservers observers;
-    observers.cancel = &cancel;
-    observers.progress = [&](double, int, int) { cancel = true; };
+    const RunContext context(nullptr, [&](const Progress&) { cancel = true; }, &cancel);
     try
     {
-      RegisterRigid(pair.cbct, nullptr, pair.ct, TestParams(), observers);
+      RegisterRigid(pair.cbct, nullptr, pair.ct, TestParams(), context);
       FAIL() << "not cancelled";
     }
     catch (const Exception& e)

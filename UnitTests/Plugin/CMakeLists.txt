@@ -4,8 +4,6 @@ if(NOT TARGET disc_plugin_core)
   return()
 endif()
 
-add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../Integration ${CMAKE_CURRENT_BINARY_DIR}/../Integration)
-
 add_executable(disc-plugin-tests
   FakeStore.cpp
   ConfigurationTests.cpp
@@ -13,9 +11,8 @@ add_executable(disc-plugin-tests
   RegistrationRequestTests.cpp
   ResultRegistryTests.cpp
   AutoTriggerTests.cpp
-  RegistrationTaskTests.cpp
 )
 target_include_directories(disc-plugin-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(disc-plugin-tests PRIVATE disc_plugin_core disc_synthetic_study GTest::gtest_main)
+target_link_libraries(disc-plugin-tests PRIVATE disc_plugin_core disc_synthetic_study disc_test_support GTest::gtest_main)
 gtest_discover_tests(disc-plugin-tests DISCOVERY_TIMEOUT 60)
 target_compile_definitions(disc-plugin-tests PRIVATE DISC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,38 +1,28 @@
 #include "Configuration.h"
+#include "Exception.h"
+#include "JsonText.h"
 
 #include <gtest/gtest.h>
-#include <json/reader.h>
 
 #include <cmath>
-#include <memory>
 
 namespace disc
 {
   namespace
   {
-    Json::Value Json(const std::string& text)
-    {
-      Json::CharReaderBuilder builder;
-      std::unique_ptr<Json::CharReader> reader(builder.newCharReader());
-      Json::Value value;
-      std::string errors;
-      EXPECT_TRUE(reader->parse(text.data(), text.data() + text.size(), &value, &errors)) << errors;
-      return value;
-    }
-
     std::string WriteParameters(const RegistrationParams& params)
     {
       return ParametersToJson(params).toStyledString();
     }
 
-    // The message of the ConfigurationError that parsing `section` throws ("" when none).
+    // The message of the Exception that parsing `section` throws ("" when none).
     std::string ErrorOf(const std::string& section)
     {
       try
       {
-        ParseConfiguration(Json(section));
+        ParseConfiguration(JsonText(section));
       }
-      catch (const ConfigurationError& e)
+      catch (const Exception& e)
       {
         return e.what();
       }
@@ -42,7 +32,7 @@ namespace disc
 
   TEST(Configuration, EmptySectionGivesTheDefaults)
   {
-    const Configuration config = ParseConfiguration(Json("{}"));
+    const Configuration config = ParseConfiguration(JsonText("{}"));
     const RegistrationParams defaults;
     EXPECT_TRUE(config.enabled);
     EXPECT_TRUE(config.automaticProcessing);
@@ -56,7 +46,7 @@ namespace disc
 
   TEST(Configuration, EveryKeyIsRead)
   {
-    const Configuration config = ParseConfiguration(Json(R"({
+    const Configuration config = ParseConfiguration(JsonText(R"({
       "Enable": true, "AutomaticProcessing": false, "ConcurrentJobs": 3, "JobPriority": 5, "Device": "cpu",
       "CbctRules": {"SeriesDescription": "^daily", "Manufacturer": "", "StationName": "LINAC1", "ImageType": "CONE"},
       "PlanningCtRules": {"SeriesDescription": "plan", "PreferStructureSetReference": false},
@@ -133,43 +123,6 @@ namespace disc
     EXPECT_NE(std::string::npos, error.find("DISC.CbctRules.StationName"));
     EXPECT_NE(std::string::npos, error.find("OBI("));
   }
-
-  TEST(Configuration, NullMeansDerivedThreshold)
-  {
-    RegistrationParams params;
-    params.hu0 = 100;
-    ApplyParameters(params, Json(R"({"HU0": null})"), "Parameters", false);
-    EXPECT_TRUE(std::isnan(params.hu0));
-  }
-
-  TEST(Configuration, DeviceOnlyWhereAllowed)
-  {
-    RegistrationParams params;
-    ApplyParameters(params, Json(R"({"Device": "cpu"})"), "Parameters", true);
-    EXPECT_EQ(DeviceChoice::Cpu, params.device);
-    EXPECT_THROW(ApplyParameters(params, Json(R"({"Device": "cpu"})"), "DISC.Parameters", false), ConfigurationError);
-  }
-
-  TEST(Configuration, ParametersSurviveTheirJsonForm)
-  {
-    RegistrationParams original;
-    original.mode = Mode::Demons;
-    original.levels = 4;
-    original.fillRadius = {{2, 3, 4}};
-    original.aMin = 0.3;
-    original.rigid.enabled = false;
-    original.device = DeviceChoice::Cuda;
-
-    RegistrationParams copy;
-    ApplyParameters(copy, ParametersToJson(original), "Parameters", true);
-    EXPECT_EQ(Mode::Demons, copy.mode);
-    EXPECT_EQ(4, copy.levels);
-    EXPECT_EQ(original.fillRadius, copy.fillRadius);
-    EXPECT_DOUBLE_EQ(0.3, copy.aMin);
-    EXPECT_TRUE(std::isnan(copy.aMax));
-    EXPECT_FALSE(copy.rigid.enabled);
-    EXPECT_EQ(DeviceChoice::Cuda, copy.device);
-  }
 }
 
 #include <fstream>
@@ -183,7 +136,7 @@ namespace disc
     ASSERT_TRUE(file.good());
     std::stringstream text;
     text << file.rdbuf();
-    const Json::Value orthanc = Json(text.str());  // comments are allowed, as in Orthanc
+    const Json::Value orthanc = JsonText(text.str());  // comments are allowed, as in Orthanc
     ASSERT_TRUE(orthanc.isMember("DISC"));
 
     const Configuration sample = ParseConfiguration(orthanc["DISC"]);

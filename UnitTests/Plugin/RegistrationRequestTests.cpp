@@ -1,5 +1,6 @@
 #include "RegistrationRequest.h"
 
+#include "Exception.h"
 #include "FakeStore.h"
 
 #include <gtest/gtest.h>
@@ -25,14 +26,14 @@ namespace disc
         store_.AddStructureSet("rt-p2", "p2", "1.2.3.ct");
       }
 
-      // The BadRequest message for `body` ("" when accepted).
+      // The message of the Exception `body` throws ("" when accepted).
       std::string ErrorOf(const std::string& body)
       {
         try
         {
           ParseRegistrationRequest(body, store_, config_);
         }
-        catch (const BadRequest& e)
+        catch (const Exception& e)
         {
           return e.what();
         }

@@ -1,5 +1,5 @@
-# disc_cuda: the CUDA back end (kernels for sm_90 and its PTX). Linked into disc_core by
-# Engine/CMakeLists.txt when DISC_WITH_CUDA; it uses disc_core's host helpers in return.
+# disc_cuda: the CUDA back end (kernels for sm_90 and its PTX), on top of disc_core; the
+# back-end choice (disc_backends) links it when DISC_WITH_CUDA.
 find_package(CUDAToolkit REQUIRED)
 
 add_library(disc_cuda STATIC

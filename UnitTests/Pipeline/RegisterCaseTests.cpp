@@ -1,6 +1,6 @@
-#include "CtCbctPipeline.h"
 #include "Exception.h"
 #include "Phantom.h"
+#include "RegisterCase.h"
 
 #include <gtest/gtest.h>
 
@@ -45,6 +45,15 @@ namespace disc
       return c;
     }
 
+    CaseResult Register(const Case& c, const RegistrationParams& params, const RunContext& context)
+    {
+      CaseInput input;
+      input.ct = &c.ct;
+      input.cbct = &c.cbct;
+      input.params = params;
+      return RegisterCase(input, context);
+    }
+
     RegistrationParams TestParams()
     {
       RegistrationParams params;
@@ -56,23 +65,28 @@ namespace disc
     }
   }
 
-  TEST(CtCbctPipeline, RunsAllStagesAndKeepsTheConventions)
+  TEST(RegisterCase, RunsAllStagesAndKeepsTheConventions)
   {
     const Case c = MakeCase();
-    CtCbctPipeline pipeline(TestParams());
-    std::vector<PipelineProgress> progress;
-    pipeline.SetProgressCallback([&](const PipelineProgress& p) { progress.push_back(p); });
-    const CtCbctResult result = pipeline.Run(c.ct, c.cbct);
+    std::vector<Progress> progress;
+    const CaseResult result =
+      Register(c, TestParams(), RunContext(nullptr, [&](const Progress& p) { progress.push_back(p); }, nullptr));
 
     EXPECT_LT(MaxCornerDistance(result.rigid.transform, c.pose, c.cbct.geometry), 1.5);
     ASSERT_FALSE(progress.empty());
-    EXPECT_EQ(progress.front().stage, "rigid");
-    EXPECT_EQ(progress.back().stage, "deformable");
+    EXPECT_EQ(progress.front().stage, Stage::Rigid);
+    EXPECT_EQ(progress.back().stage, Stage::Deformable);
     EXPECT_DOUBLE_EQ(progress.back().fraction, 1.0);
+    const ProgressPlan plan({Stage::Rigid, Stage::Resample, Stage::Deformable});
     for (size_t n = 1; n < progress.size(); n++)
     {
-      EXPECT_GE(progress[n].fraction, progress[n - 1].fraction);
+      EXPECT_GE(plan.Overall(progress[n]), plan.Overall(progress[n - 1]));
     }
+    EXPECT_DOUBLE_EQ(plan.Overall(progress.back()), 1.0);
+    EXPECT_GT(result.seconds.Of(Stage::Rigid), 0.0);
+    EXPECT_GT(result.seconds.Of(Stage::Deformable), 0.0);
+    EXPECT_EQ(result.seconds.Of(Stage::Propagation), 0.0);  // no structures given
+    EXPECT_TRUE(result.structures.empty());
     EXPECT_EQ(result.registration.iterationsPerLevel.size(), 1u);
     EXPECT_TRUE(result.registration.field.geometry.SameGridAs(c.cbct.geometry));
     EXPECT_TRUE(result.registration.correctedFixed.geometry.SameGridAs(c.cbct.geometry));
@@ -120,38 +134,38 @@ namespace disc
     EXPECT_LT(huDifference / count, 15.0);
   }
 
-  TEST(CtCbctPipeline, RigidCanBeSkipped)
+  TEST(RegisterCase, RigidCanBeSkipped)
   {
     const Case c = MakeCase();
     RegistrationParams params = TestParams();
     params.rigid.enabled = false;
     params.maxIterationsPerLevel = 2;
-    CtCbctPipeline pipeline(params);
-    std::vector<std::string> stages;
-    pipeline.SetProgressCallback([&](const PipelineProgress& p) { stages.push_back(p.stage); });
-    const CtCbctResult result = pipeline.Run(c.ct, c.cbct);
+    std::vector<Stage> stages;
+    const CaseResult result =
+      Register(c, params, RunContext(nullptr, [&](const Progress& p) { stages.push_back(p.stage); }, nullptr));
     EXPECT_EQ(result.rigid.initialization, "disabled");
     EXPECT_EQ(result.rigid.transform.translation, (Vec3{{0, 0, 0}}));
-    EXPECT_EQ(std::count(stages.begin(), stages.end(), "rigid"), 0);
+    EXPECT_EQ(std::count(stages.begin(), stages.end(), Stage::Rigid), 0);
   }
 
-  TEST(CtCbctPipeline, CancelStopsTheDeformableStage)
+  TEST(RegisterCase, CancelStopsTheDeformableStage)
   {
     const Case c = MakeCase();
     RegistrationParams params = TestParams();
     params.rigid.enabled = false;
-    CtCbctPipeline pipeline(params);
     std::atomic<bool> cancel{false};
-    pipeline.SetCancelFlag(&cancel);
-    pipeline.SetProgressCallback([&](const PipelineProgress& p) {
-      if (p.stage == "deformable")
-      {
-        cancel = true;
-      }
-    });
+    const RunContext context(
+      nullptr,
+      [&](const Progress& p) {
+        if (p.stage == Stage::Deformable)
+        {
+          cancel = true;
+        }
+      },
+      &cancel);
     try
     {
-      pipeline.Run(c.ct, c.cbct);
+      Register(c, params, context);
       FAIL() << "not cancelled";
     }
     catch (const Exception& e)
@@ -160,7 +174,7 @@ namespace disc
     }
   }
 
-  TEST(CtCbctPipeline, RefusesImagesThatDoNotOverlap)
+  TEST(RegisterCase, RefusesImagesThatDoNotOverlap)
   {
     Case c = MakeCase();
     c.ct.geometry.origin[2] += 500;
@@ -168,7 +182,7 @@ namespace disc
     params.rigid.enabled = false;
     try
     {
-      CtCbctPipeline(params).Run(c.ct, c.cbct);
+      Register(c, params, RunContext());
       FAIL() << "accepted";
     }
     catch (const Exception& e)

@@ -1,6 +1,8 @@
-// The plugin's DICOM-to-DICOM task on the tiny synthetic study of the integration test.
-#include "RegistrationTask.h"
-
+// A case from DICOM files to DICOM files, as the plugin's job runs it (ReadDicomCase ->
+// RegisterCase -> WriteDicomCase), on the tiny synthetic study of the integration test.
+#include "CaseMetricsJson.h"
+#include "CaseReading.h"
+#include "CaseWriting.h"
 #include "Exception.h"
 #include "RegReader.h"
 #include "RtStructReader.h"
@@ -23,33 +25,59 @@ namespace disc
       return files;
     }
 
-    class RegistrationTaskTest : public ::testing::Test
+    struct Outcome
+    {
+      CaseResult result;
+      DicomOutputs outputs;
+      Json::Value metrics;
+    };
+
+    class DicomCaseTest : public ::testing::Test
     {
     protected:
       void SetUp() override
       {
         study_ = MakeSyntheticStudy();
-        input_.ctFiles = Bytes(study_.ct.instances);
-        input_.cbctFiles = Bytes(study_.cbct.instances);
-        input_.structureSetFile = study_.structureSet.bytes;
-        RegistrationParams& p = input_.parameters;
-        p.device = DeviceChoice::Cpu;
-        p.maxIterationsPerLevel = 30;
-        p.rigid.levels = 2;
-        p.rigid.iterationsPerLevel = 60;
-        p.rigid.samplingFraction = 0.5;
+        ctFiles_ = Bytes(study_.ct.instances);
+        cbctFiles_ = Bytes(study_.cbct.instances);
+        structureSetFile_ = study_.structureSet.bytes;
+        params_.device = DeviceChoice::Cpu;
+        params_.maxIterationsPerLevel = 30;
+        params_.rigid.levels = 2;
+        params_.rigid.iterationsPerLevel = 60;
+        params_.rigid.samplingFraction = 0.5;
+      }
+
+      Outcome Run(const RunContext& context = RunContext())
+      {
+        const DicomCase input = ReadDicomCase(ctFiles_, cbctFiles_, structureSetFile_);
+        CaseInput registration;
+        registration.ct = &input.ct.image;
+        registration.cbct = &input.cbct.image;
+        registration.ctStructures = input.structureSet ? &input.structureSet->structures : nullptr;
+        registration.params = params_;
+        Outcome out;
+        out.result = RegisterCase(registration, context);
+        out.outputs = WriteDicomCase(input, out.result, params_.mode, OutputDescriptions(), "test");
+        out.metrics = CaseMetricsJson(out.result, registration.ctStructures);
+        return out;
       }
 
       SyntheticStudy study_;
-      RegistrationTaskInput input_;
+      std::vector<std::string> ctFiles_;
+      std::vector<std::string> cbctFiles_;
+      std::optional<std::string> structureSetFile_;
+      RegistrationParams params_;
     };
   }
 
-  TEST_F(RegistrationTaskTest, ProducesTheThreeOutputsOnTheCbct)
+  TEST_F(DicomCaseTest, ProducesTheThreeOutputsOnTheCbct)
   {
+    const ProgressPlan plan({Stage::Rigid, Stage::Resample, Stage::Deformable, Stage::Propagation});
     std::vector<double> fractions;
-    const RegistrationTaskOutput out = RunRegistrationTask(
-      input_, [&](double f, const std::string&) { fractions.push_back(f); }, nullptr, nullptr);
+    const Outcome outcome = Run(RunContext(nullptr, [&](const Progress& p) { fractions.push_back(plan.Overall(p)); },
+                                           nullptr));
+    const DicomOutputs& out = outcome.outputs;
 
     ASSERT_FALSE(fractions.empty());
     for (size_t n = 1; n < fractions.size(); n++)
@@ -57,7 +85,7 @@ namespace disc
       EXPECT_LE(fractions[n - 1], fractions[n] + 1e-9);
     }
     EXPECT_DOUBLE_EQ(1.0, fractions.back());
-    EXPECT_EQ("cpu", out.device);
+    EXPECT_EQ("cpu", outcome.result.registration.backend);
 
     // Corrected CBCT: one instance per CBCT slice, a new series.
     EXPECT_EQ(study_.cbct.instances.size(), out.correctedCbct.size());
@@ -88,26 +116,27 @@ namespace disc
       EXPECT_GT(Dice(propagated, truth), Dice(unmoved, truth)) << s.name;  // the shift was found
     }
 
-    EXPECT_TRUE(out.metrics["Deformable"]["IterationsPerLevel"].isArray());
-    EXPECT_EQ("Sphere", out.metrics["Structures"][0]["Name"].asString());
+    EXPECT_TRUE(outcome.metrics["Deformable"]["IterationsPerLevel"].isArray());
+    EXPECT_EQ("Sphere", outcome.metrics["Structures"][0]["Name"].asString());
   }
 
-  TEST_F(RegistrationTaskTest, WithoutStructureSetNoRtstructIsWritten)
+  TEST_F(DicomCaseTest, WithoutStructureSetNoRtstructIsWritten)
   {
-    input_.structureSetFile.reset();
-    input_.parameters.levels = 1;
-    input_.parameters.maxIterationsPerLevel = 5;
-    const RegistrationTaskOutput out = RunRegistrationTask(input_, nullptr, nullptr, nullptr);
-    EXPECT_FALSE(out.structureSet.has_value());
-    EXPECT_EQ(study_.cbct.instances.size(), out.correctedCbct.size());
+    structureSetFile_.reset();
+    params_.levels = 1;
+    params_.maxIterationsPerLevel = 5;
+    const Outcome outcome = Run();
+    EXPECT_FALSE(outcome.outputs.structureSet.has_value());
+    EXPECT_EQ(study_.cbct.instances.size(), outcome.outputs.correctedCbct.size());
+    EXPECT_EQ(0u, outcome.metrics["Structures"].size());
   }
 
-  TEST_F(RegistrationTaskTest, UnusableSeriesFailsNamingIt)
+  TEST_F(DicomCaseTest, UnusableSeriesFailsNamingIt)
   {
-    input_.cbctFiles.erase(input_.cbctFiles.begin() + 5);  // a missing slice
+    cbctFiles_.erase(cbctFiles_.begin() + 5);  // a missing slice
     try
     {
-      RunRegistrationTask(input_, nullptr, nullptr, nullptr);
+      Run();
       FAIL() << "a CBCT with a missing slice was accepted";
     }
     catch (const Exception& e)
@@ -116,17 +145,17 @@ namespace disc
       EXPECT_NE(std::string::npos, std::string(e.what()).find("CBCT series")) << e.what();
     }
 
-    input_.cbctFiles = Bytes(study_.cbct.instances);
-    input_.structureSetFile = std::string("not DICOM");
-    EXPECT_THROW(RunRegistrationTask(input_, nullptr, nullptr, nullptr), Exception);
+    cbctFiles_ = Bytes(study_.cbct.instances);
+    structureSetFile_ = std::string("not DICOM");
+    EXPECT_THROW(Run(), Exception);
   }
 
-  TEST_F(RegistrationTaskTest, CancelFlagStopsTheTask)
+  TEST_F(DicomCaseTest, CancelFlagStopsTheCase)
   {
     std::atomic<bool> cancel{true};
     try
     {
-      RunRegistrationTask(input_, nullptr, &cancel, nullptr);
+      Run(RunContext(nullptr, nullptr, &cancel));
       FAIL() << "not cancelled";
     }
     catch (const Exception& e)
