@@ -67,6 +67,14 @@ namespace disc
     return expf(-d * d * invH2);
   }
 
+  // 1 / K for AddDemonsTerm on a level with voxel spacing (sx, sy, sz) mm: K is the mean
+  // squared spacing. Computed on the host, once per level, by both back ends.
+  inline float InverseDemonsNormaliser(double sx, double sy, double sz)
+  {
+    const double k = (sx * sx + sy * sy + sz * sz) / 3.0;
+    return static_cast<float>(1.0 / k);
+  }
+
   // One term of eq. 1 for gradient g (HU/mm): the step -diff g / (|g|^2 + diff^2 / K), where
   // K is the mean squared spacing of the level (ITK's normaliser; K = 1 for 1 mm voxels gives
   // the paper's formula). The minus sign makes the step reduce (W - S)^2 in the pull convention.

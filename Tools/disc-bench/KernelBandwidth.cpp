@@ -82,6 +82,10 @@ namespace disc
       DeviceBuffer<float> fixed(n), moving(n), warped(n), corrected(n), a(n), b(n), spare(n);
       DeviceBuffer<uint8_t> valid(n);
       DeviceBuffer<uint16_t> state(n);
+      const size_t maskWords = cuda::FillMaskWords(e);
+      DeviceBuffer<uint32_t> fillMasks(3 * maskWords), frontier(n);
+      const cuda::FillScratch scratch{{fillMasks.Get(), fillMasks.Get() + maskWords},
+                                      fillMasks.Get() + 2 * maskWords, frontier.Get()};
       std::array<DeviceBuffer<float>, 3> field, other;
       DeviceBuffer<double> sums(4);
       DeviceBuffer<cuda::FillProgress> progress(1);
@@ -124,7 +128,7 @@ namespace disc
       };
       auto fill = [&]() {
         cuda::LaunchFill(fillLaunch, fixed.Get(), e, 1e-4f, a.Get(), b.Get(), state.Get(),
-                         progress.Get(), nullptr, s);
+                         progress.Get(), scratch, nullptr, s);
       };
 
       // Read 4 B and write 4 B per voxel: the practical ceiling.

@@ -2,6 +2,7 @@
 
 #include "../../Exception.h"
 #include "../../GaussianKernel.h"
+#include "../../PointwiseMath.h"
 #include "../../Pyramid.h"
 #include "CudaBackend.h"
 
@@ -141,6 +142,8 @@ namespace disc
       buffer->Allocate(n);
     }
     fillState_.Allocate(n);
+    fillMasks_.Allocate(3 * cuda::FillMaskWords(full_));
+    fillFrontier_.Allocate(n);
     for (auto& slot : fieldSlots_)
     {
       slot.Allocate(n);
@@ -211,74 +214,94 @@ namespace disc
   void CudaBackend::BeginLevel(const Geometry& grid, int shrink)
   {
     RequireInputs("BeginLevel");
-    const cuda::Extent previous = extent_;
-    const int previousShrink = shrink_;
-    const cuda::Extent extent = ExtentOf(grid);
-    const size_t n = extent.Count();
-    if (n > full_.Count())
+    if (grid.VoxelCount() > full_.Count())
     {
       throw Exception(ErrorKind::Internal, "CUDA back end: level larger than the input grid");
     }
-    cudaStream_t s = stream_.Get();
+    const cuda::Extent previous = extent_;
+    const int previousShrink = shrink_;
+    SetLevelGrid(grid, shrink);
+    SelectLevelImages();
+    CarryField(previous, previousShrink);
+    ResetIterationImages();
+    validCount_ = ReadValidCount();
+  }
 
+  void CudaBackend::SetLevelGrid(const Geometry& grid, int shrink)
+  {
     grid_ = grid;
-    extent_ = extent;
+    extent_ = ExtentOf(grid);
     shrink_ = shrink;
-    const double k = (grid.spacing[0] * grid.spacing[0] + grid.spacing[1] * grid.spacing[1] +
-                      grid.spacing[2] * grid.spacing[2]) / 3.0;
-    invK_ = static_cast<float>(1.0 / k);
+    invK_ = InverseDemonsNormaliser(grid.spacing[0], grid.spacing[1], grid.spacing[2]);
     // A new level starts with no iteration sums (as the CPU's fresh level) and a new count.
+    cudaStream_t s = stream_.Get();
     CheckCuda(cudaMemsetAsync(sums_.Get(), 0, (cuda::Sum_Valid + 1) * sizeof(double), s),
               "cudaMemsetAsync");
     fill_.Zero(1, s);
     halt_.Zero(1, s);
     graph_.Reset();
-    if (shrink == 1)
+  }
+
+  void CudaBackend::SelectLevelImages()
+  {
+    const size_t n = extent_.Count();
+    cudaStream_t s = stream_.Get();
+    if (shrink_ == 1)
     {
       fixed_ = fullFixed_.Get();
       moving_ = fullMoving_.Get();
       valid_ = fullValid_.Get();
       cuda::LaunchCountValid(valid_, n, sums_.Get() + cuda::Sum_Valid, s);
+      return;
     }
-    else
-    {
-      coarseFixed_.Allocate(n);
-      coarseMoving_.Allocate(n);
-      coarseValid_.Allocate(n);
-      cuda::LaunchDownsample(fullFixed_.Get(), fullMoving_.Get(), fullValid_.Get(), full_, shrink,
-                             coarseFixed_.Get(), coarseMoving_.Get(), coarseValid_.Get(), extent,
-                             sums_.Get() + cuda::Sum_Valid, s);
-      fixed_ = coarseFixed_.Get();
-      moving_ = coarseMoving_.Get();
-      valid_ = coarseValid_.Get();
-    }
+    coarseFixed_.Allocate(n);
+    coarseMoving_.Allocate(n);
+    coarseValid_.Allocate(n);
+    cuda::LaunchDownsample(fullFixed_.Get(), fullMoving_.Get(), fullValid_.Get(), full_, shrink_,
+                           coarseFixed_.Get(), coarseMoving_.Get(), coarseValid_.Get(), extent_,
+                           sums_.Get() + cuda::Sum_Valid, s);
+    fixed_ = coarseFixed_.Get();
+    moving_ = coarseMoving_.Get();
+    valid_ = coarseValid_.Get();
+  }
 
+  void CudaBackend::CarryField(const cuda::Extent& previous, int previousShrink)
+  {
+    cudaStream_t s = stream_.Get();
     if (previousShrink > 0)
     {
       // The coarser level's field, still in the current set, sampled into the other one.
-      const cuda::FieldPair field = CurrentToOther();
-      cuda::LaunchUpsampleField(field, previous, previousShrink, extent, shrink, s);
+      cuda::LaunchUpsampleField(CurrentToOther(), previous, previousShrink, extent_, shrink_, s);
       fieldSet_ = 1 - fieldSet_;
+      return;
     }
-    else
+    for (int c = 0; c < 3; c++)
     {
-      for (int c = 0; c < 3; c++)
-      {
-        CheckCuda(cudaMemsetAsync(Field(c), 0, n * sizeof(float), s), "cudaMemsetAsync");
-      }
+      CheckCuda(cudaMemsetAsync(Field(c), 0, extent_.Count() * sizeof(float), s),
+                "cudaMemsetAsync");
     }
+  }
+
+  void CudaBackend::ResetIterationImages()
+  {
+    const size_t n = extent_.Count();
+    cudaStream_t s = stream_.Get();
     cuda::LaunchSetConstant(a_.Get(), n, 1.0f, s);
     b_.Zero(n, s);
     warped_.Zero(n, s);
     corrected_.Zero(n, s);
     hasCorrection_ = false;
+  }
 
+  double CudaBackend::ReadValidCount()
+  {
+    cudaStream_t s = stream_.Get();
     CheckCuda(cudaMemcpyAsync(hostSums_.Get() + cuda::Sum_Valid,
                               sums_.Get() + cuda::Sum_Valid, sizeof(double),
                               cudaMemcpyDeviceToHost, s),
               "download of the valid count");
     stream_.Synchronize("BeginLevel");
-    validCount_ = hostSums_[cuda::Sum_Valid];
+    return hostSums_[cuda::Sum_Valid];
   }
 
   void CudaBackend::WarpMoving()
@@ -291,6 +314,13 @@ namespace disc
                                            static_cast<float>(1.0 / grid_.spacing[1]),
                                            static_cast<float>(1.0 / grid_.spacing[2])}};
     cuda::LaunchWarp(moving_, field, extent_, inverse, warped_.Get(), halt_.Get(), s);
+  }
+
+  cuda::FillScratch CudaBackend::FillScratch() const
+  {
+    const size_t words = cuda::FillMaskWords(full_);
+    uint32_t* masks = fillMasks_.Get();
+    return cuda::FillScratch{{masks, masks + words}, masks + 2 * words, fillFrontier_.Get()};
   }
 
   void CudaBackend::PrepareFill(const std::array<int, 3>& fillRadius)
@@ -311,7 +341,8 @@ namespace disc
                              settings.hu0, settings.aMin, settings.aMax, a_.Get(), b_.Get(),
                              fillState_.Get(), fill_.Get(), halt_.Get(), s);
     cuda::LaunchFill(fillLaunch_, fixed_, extent_, 1.0f / (settings.fillH * settings.fillH),
-                     a_.Get(), b_.Get(), fillState_.Get(), fill_.Get(), halt_.Get(), s);
+                     a_.Get(), b_.Get(), fillState_.Get(), fill_.Get(), FillScratch(),
+                     halt_.Get(), s);
     cuda::LaunchApplyCorrection(fixed_, a_.Get(), b_.Get(), valid_, extent_.Count(),
                                 corrected_.Get(), sums_.Get() + cuda::Sum_A, halt_.Get(), s);
     hasCorrection_ = true;
@@ -398,6 +429,34 @@ namespace disc
       throw Exception(ErrorKind::Internal, "CUDA back end: bad batch of iterations");
     }
     const int batch = std::min(count, kMaxBatch);
+    PrepareBatch(settings, recentL);
+    const bool replay = PrepareGraph(settings);
+    for (int i = 0; i < batch; i++)
+    {
+      if (replay)
+      {
+        graph_.Launch(stream_.Get());
+      }
+      else
+      {
+        EnqueueIteration(settings);
+      }
+    }
+    return CollectBatch(batch, SwapsPerIteration(settings));
+  }
+
+  int CudaBackend::SwapsPerIteration(const IterationSettings& settings)
+  {
+    // The host swaps the field's slot sets once per update and once per smoothing axis, also
+    // for the iterations the device then skips; with smoothing that is four swaps, so an
+    // iteration (and a graph of one) ends in the set it began in.
+    return settings.smoothingSigma > 0 ? 4 : 1;
+  }
+
+  void CudaBackend::PrepareBatch(const IterationSettings& settings,
+                                 const std::vector<double>& recentL)
+  {
+    const int window = settings.stopWindow;
     cudaStream_t s = stream_.Get();
     halt_.Zero(1, s);  // also after a batch that failed before it could clear it
     // Everything a graph refers to exists before it is captured.
@@ -412,58 +471,59 @@ namespace disc
     {
       PrepareGaussian(settings.smoothingSigma);
     }
+  }
 
-    // The host swaps the field's slot sets once per update and once per smoothing axis, also
-    // for the iterations the device then skips; with smoothing that is four swaps, so an
-    // iteration (and a graph of one) ends in the set it began in.
-    const int swapsPerIteration = settings.smoothingSigma > 0 ? 4 : 1;
-    auto graphFits = [&]() {
-      return graph_.Ready() && SameSettings(settings, graphSettings_) && fieldSet_ == graphSet_;
-    };
-    if (captureGraphs_ && swapsPerIteration % 2 == 0 && !graphFits())
+  bool CudaBackend::GraphFits(const IterationSettings& settings) const
+  {
+    return graph_.Ready() && SameSettings(settings, graphSettings_) && fieldSet_ == graphSet_;
+  }
+
+  bool CudaBackend::PrepareGraph(const IterationSettings& settings)
+  {
+    if (!captureGraphs_ || SwapsPerIteration(settings) % 2 != 0)
     {
-      std::string reason;
-      const int set = fieldSet_;
-      if (graph_.Capture(s, [&]() { EnqueueIteration(settings); }, reason))
-      {
-        graphSettings_ = settings;
-        graphSet_ = set;
-      }
-      else
-      {
-        captureGraphs_ = false;
-        if (log_)
-        {
-          log_(LogLevel::Warning,
-               "CUDA back end: iterations are launched one by one (graph capture failed: " +
-                 reason + ")");
-        }
-      }
-      fieldSet_ = set;
+      return false;  // a graph of one iteration must end in the slot set it began in
     }
-    const bool replay = captureGraphs_ && swapsPerIteration % 2 == 0 && graphFits();
-    for (int i = 0; i < batch; i++)
+    if (GraphFits(settings))
     {
-      if (replay)
-      {
-        graph_.Launch(s);
-      }
-      else
-      {
-        EnqueueIteration(settings);
-      }
+      return true;
     }
+    std::string reason;
+    const int set = fieldSet_;
+    const bool captured =
+      graph_.Capture(stream_.Get(), [&]() { EnqueueIteration(settings); }, reason);
+    fieldSet_ = set;
+    if (captured)
+    {
+      graphSettings_ = settings;
+      graphSet_ = set;
+      return true;
+    }
+    captureGraphs_ = false;
+    if (log_)
+    {
+      log_(LogLevel::Warning,
+           "CUDA back end: iterations are launched one by one (graph capture failed: " + reason +
+             ")");
+    }
+    return false;
+  }
+
+  std::vector<IterationStats> CudaBackend::CollectBatch(int batch, int swapsPerIteration)
+  {
+    cudaStream_t s = stream_.Get();
     records_.Download(hostRecords_.Get(), batch, s);
     ran_.Download(hostRan_.Get(), 1, s);
     halt_.Zero(1, s);  // the steps run again outside batches
     stream_.Synchronize("a batch of iterations");
 
-    if ((batch - hostRan_[0]) * swapsPerIteration % 2 != 0)
+    const int ran = hostRan_[0];
+    if ((batch - ran) * swapsPerIteration % 2 != 0)
     {
       fieldSet_ = 1 - fieldSet_;  // undo the swaps of the skipped iterations' updates
     }
     std::vector<IterationStats> stats;
-    for (int i = 0; i < hostRan_[0]; i++)
+    for (int i = 0; i < ran; i++)
     {
       stats.push_back(ToStats(hostRecords_[i], validCount_));
     }

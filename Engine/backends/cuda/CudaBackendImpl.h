@@ -43,8 +43,24 @@ namespace disc
   private:
     void RequireInputs(const char* step) const;
     void RequireLevel(const char* step) const;
+
+    // The steps of BeginLevel.
+    void SetLevelGrid(const Geometry& grid, int shrink);  // and the level's counters reset
+    void SelectLevelImages();  // full resolution, or block averages of it; the valid count
+    void CarryField(const cuda::Extent& previous, int previousShrink);  // upsampled or zero
+    void ResetIterationImages();  // a = 1, b = 0, W = S' = 0
+    double ReadValidCount();
+
+    // The steps of RunIterations.
+    static int SwapsPerIteration(const IterationSettings& settings);
+    void PrepareBatch(const IterationSettings& settings, const std::vector<double>& recentL);
+    bool GraphFits(const IterationSettings& settings) const;
+    bool PrepareGraph(const IterationSettings& settings);  // true: replay graph_ for the batch
+    std::vector<IterationStats> CollectBatch(int batch, int swapsPerIteration);
+
     void PrepareGaussian(double sigmaVoxels);
     void PrepareFill(const std::array<int, 3>& fillRadius);
+    cuda::FillScratch FillScratch() const;
     void EnqueueIteration(const IterationSettings& settings);
     float* Field(int component) const;       // the current field
     float* OtherField(int component) const;  // the slot set the next step writes
@@ -82,6 +98,8 @@ namespace disc
     DeviceBuffer<float> a_;
     DeviceBuffer<float> b_;
     DeviceBuffer<uint16_t> fillState_;
+    DeviceBuffer<uint32_t> fillMasks_;     // cuda::FillScratch's three bit masks
+    DeviceBuffer<uint32_t> fillFrontier_;  // and its list
     // Two sets of three slots for the field components: the demons update writes the other
     // set and each smoothing axis alternates, so an iteration ends in the set it began in.
     std::array<DeviceBuffer<float>, 6> fieldSlots_;

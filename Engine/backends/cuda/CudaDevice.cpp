@@ -5,6 +5,7 @@
 #include "../../Pyramid.h"
 #include "CudaBackendImpl.h"
 #include "CudaCheck.h"
+#include "Launchers.cuh"
 
 #include <cuda_runtime_api.h>
 
@@ -77,9 +78,12 @@ namespace disc
     const size_t n = full.VoxelCount();
     const size_t coarse = LevelGeometry(full, 2).VoxelCount();
     // Full resolution: fixed, moving (4 + 4) and valid (1); per iteration: warped, corrected,
-    // a, b (4 x 4), fill state (2) and two sets of three field slots (6 x 4): 51 bytes a
-    // voxel. Coarse level: fixed, moving and valid (9) per coarse voxel.
-    return n * (9 + 16 + 2 + 24) + coarse * 9 + kReserveBytes;
+    // a, b (4 x 4), fill state (2), the fill's list (4) and two sets of three field slots
+    // (6 x 4): 55 bytes a voxel, and the fill's three bit masks. Coarse level: fixed, moving
+    // and valid (9) per coarse voxel.
+    const cuda::Extent extent{full.size[0], full.size[1], full.size[2]};
+    return n * (9 + 16 + 2 + 4 + 24) + 3 * cuda::FillMaskWords(extent) * sizeof(uint32_t) +
+           coarse * 9 + kReserveBytes;
   }
 
   std::unique_ptr<IBackend> CreateCudaBackend(const LogSink& log, bool captureGraphs)

@@ -1,7 +1,7 @@
 // Eqs. 3-10 on the device: patch coefficients a, b and the mask xi in one pass over the level,
 // then every Jacobi pass of the intensity-weighted fill in one cooperative launch (the passes
-// separated by grid-wide barriers, so the host neither waits for nor counts them), then
-// S' = a S + b.
+// separated by grid-wide barriers, so the host neither waits for nor counts them), each pass
+// weighing only the voxels it fills, then S' = a S + b.
 #include "KernelCommon.cuh"
 #include "PatchMoments.cuh"
 
@@ -172,11 +172,14 @@ namespace disc
         CountWarp(masked, &progress->pass[0].unknown);
       }
 
-      // The fill works on tiles of 32 x 8 x 4 voxels, a thread per column of 4.
-      constexpr int kFillX = 32;
-      constexpr int kFillY = 8;
-      constexpr int kFillZ = 4;
-      constexpr int kFillThreads = kFillX * kFillY;
+      // The fill keeps one bit per voxel in rows of 32-bit words along x (FillMaskWords):
+      // the voxels known before pass p (known[p % 2]) and those still unknown. Each pass
+      // first finds its frontier, the unknown voxels with a known voxel in their box, word by
+      // word (a bitwise dilation of the known mask), and lists them; then one thread per
+      // listed voxel sums its known neighbours. Every masked voxel is weighed exactly once,
+      // in the pass that fills it, by a warp of voxels that are all filled in that pass.
+      constexpr int kFillThreads = 256;
+      constexpr unsigned kAllLanes = 0xffffffffu;
 
       struct FillArgs
       {
@@ -186,10 +189,12 @@ namespace disc
         float invH2;
         float* a;
         float* b;
-        uint16_t* state;
+        const uint16_t* state;
         FillProgress* progress;
+        FillScratch scratch;
         const int* halt;
-        int3 tiles;
+        int rowWords;
+        size_t words;  // rowWords x ny x nz
       };
 
       struct FillSums
@@ -214,180 +219,240 @@ namespace disc
         f.known++;
       }
 
-      // Known before pass p (filled by an earlier pass, or never masked).
-      __device__ inline bool KnownBefore(uint16_t state, int p)
-      {
-        return state >= kFillKnown && state <= p;
-      }
-
       __device__ inline FillPassCount LoadCount(const FillPassCount& c)
       {
         // Past L1: the counters were last changed by other blocks' atomics.
         return FillPassCount{__ldcg(&c.unknown), __ldcg(&c.filled)};
       }
 
-      __host__ __device__ inline size_t TileEntries(int3 r)
+      // The masks are written inside the kernel: plain loads (never the read-only path), which
+      // the grid barriers order after the writes of the phases before.
+      __device__ inline uint32_t WordAt(const uint32_t* row, int w, int rowWords)
       {
-        return static_cast<size_t>(kFillX + 2 * r.x) * (kFillY + 2 * r.y) * (kFillZ + 2 * r.z);
+        return w >= 0 && w < rowWords ? row[w] : 0u;
       }
 
-      // Pass p over one tile. With `Tiled`, S, a, b and "known before p" of the tile and its
-      // rim are first read into shared memory (each once, instead of once per unknown
-      // neighbour); else each unknown voxel reads its neighbours itself. Either way the
-      // neighbours are summed in the CPU's order (z, y, x ascending).
-      template <bool Tiled>
-      __device__ void FillTile(const FillArgs& g, int tile, int p, float* shared,
-                               unsigned& filled, unsigned& unknown)
+      // Bit t of the result: some bit of `row` is set at an x in [32 w + t - rx, 32 w + t + rx]
+      // (rx <= 32, so the words w - 1 .. w + 1 hold them; bits past the row's ends are 0).
+      __device__ inline uint32_t DilateAlongX(const uint32_t* row, int w, int rowWords, int rx)
       {
+        const uint32_t current = row[w];
+        const uint64_t low = (static_cast<uint64_t>(current) << 32) | WordAt(row, w - 1, rowWords);
+        const uint64_t high =
+          (static_cast<uint64_t>(WordAt(row, w + 1, rowWords)) << 32) | current;
+        uint32_t reach = current;
+        for (int s = 1; s <= rx; s++)
+        {
+          reach |= static_cast<uint32_t>(low >> (32 - s)) | static_cast<uint32_t>(high >> s);
+        }
+        return reach;
+      }
+
+      // The bits of word w for x in [x0, x1].
+      __device__ inline uint32_t RangeBits(int w, int x0, int x1)
+      {
+        const int low = max(x0 - 32 * w, 0), high = min(x1 - 32 * w, 31);
+        const int width = high - low + 1;
+        return (width >= 32 ? kAllLanes : (1u << width) - 1u) << low;
+      }
+
+      // Appends the voxels of `bits` (word `word` of the masks) to `list` at *cursor, in
+      // ascending order within the warp; every lane must call it.
+      __device__ inline void AppendVoxels(uint32_t bits, size_t word, const FillArgs& g,
+                                          uint32_t* list, unsigned long long* cursor)
+      {
+        const int lane = threadIdx.x % 32;
+        const unsigned count = __popc(bits);
+        unsigned end = count;  // inclusive prefix sum over the warp
+        for (int d = 1; d < 32; d *= 2)
+        {
+          const unsigned before = __shfl_up_sync(kAllLanes, end, d);
+          end += lane >= d ? before : 0u;
+        }
+        const unsigned total = __shfl_sync(kAllLanes, end, 31);
+        unsigned long long base = 0;
+        if (lane == 31 && total > 0)
+        {
+          base = atomicAdd(cursor, static_cast<unsigned long long>(total));
+        }
+        base = __shfl_sync(kAllLanes, base, 31);
+        size_t at = base + end - count;
+        const size_t first = (word / g.rowWords) * g.e.nx + (word % g.rowWords) * 32;
+        while (bits != 0)
+        {
+          list[at++] = static_cast<uint32_t>(first + __ffs(bits) - 1);
+          bits &= bits - 1;
+        }
+      }
+
+      // Grid-stride over `count` items rounded up to whole warps, so that every lane of a warp
+      // runs the same iterations (the warp-collective helpers above need all of them).
+      __device__ inline size_t GridThread()
+      {
+        return static_cast<size_t>(blockIdx.x) * blockDim.x + threadIdx.x;
+      }
+
+      __device__ inline size_t GridThreads()
+      {
+        return static_cast<size_t>(gridDim.x) * blockDim.x;
+      }
+
+      // The masks from the coefficients' states: known before pass 1 and unknown.
+      __device__ void MarkStates(const FillArgs& g)
+      {
+        const size_t threads = g.words * 32;
+        for (size_t t = GridThread(); t < threads; t += GridThreads())
+        {
+          const size_t word = t / 32;
+          const int x = static_cast<int>(word % g.rowWords) * 32 + static_cast<int>(t % 32);
+          const uint16_t state =
+            x < g.e.nx ? g.state[(word / g.rowWords) * g.e.nx + x] : kFillOutside;
+          const uint32_t known = __ballot_sync(kAllLanes, state == kFillKnown);
+          const uint32_t unknown = __ballot_sync(kAllLanes, state == kFillUnknown);
+          if (t % 32 == 0)
+          {
+            g.scratch.known[1][word] = known;
+            g.scratch.unknown[word] = unknown;
+          }
+        }
+      }
+
+      // Pass p, first phase: the frontier (unknown voxels with a voxel known before p in their
+      // box) is listed, leaves the unknown mask and joins the known mask of pass p + 1;
+      // count.filled counts the frontier, count.unknown the voxels left unknown.
+      __device__ void FindFrontier(const FillArgs& g, int p, FillPassCount& count)
+      {
+        const uint32_t* known = g.scratch.known[p % 2];
+        uint32_t* knownNext = g.scratch.known[(p + 1) % 2];
+        const Extent& e = g.e;
+        const size_t threads = (g.words + 31) / 32 * 32;
+        for (size_t w = GridThread(); w < threads; w += GridThreads())
+        {
+          uint32_t frontier = 0, remaining = 0;
+          if (w < g.words)
+          {
+            const uint32_t unknown = g.scratch.unknown[w];
+            if (unknown != 0)
+            {
+              const int wx = static_cast<int>(w % g.rowWords);
+              const int row = static_cast<int>(w / g.rowWords);
+              const int j = row % e.ny, k = row / e.ny;
+              uint32_t reach = 0;
+              for (int zz = max(k - g.r.z, 0); zz <= min(k + g.r.z, e.nz - 1); zz++)
+              {
+                for (int yy = max(j - g.r.y, 0); yy <= min(j + g.r.y, e.ny - 1); yy++)
+                {
+                  const size_t r = static_cast<size_t>(zz) * e.ny + yy;
+                  reach |= DilateAlongX(known + r * g.rowWords, wx, g.rowWords, g.r.x);
+                }
+                if ((reach & unknown) == unknown)
+                {
+                  break;  // every unknown voxel of the word is reached already
+                }
+              }
+              frontier = reach & unknown;
+              remaining = unknown & ~frontier;
+              g.scratch.unknown[w] = remaining;
+            }
+            knownNext[w] = known[w] | frontier;
+          }
+          AppendVoxels(frontier, w, g, g.scratch.frontier, &count.filled);
+          CountWarp(__popc(remaining), &count.unknown);
+        }
+      }
+
+      // Pass p, second phase: each listed voxel takes the intensity-weighted average of its
+      // neighbours known before p (the plain average if every weight underflows), summed in
+      // the CPU's order (z, y, x ascending). No voxel of the list is known before p, so none
+      // of the a, b written here is read in this pass (Jacobi).
+      __device__ void FillFrontier(const FillArgs& g, int p, size_t count)
+      {
+        const uint32_t* known = g.scratch.known[p % 2];
         const Extent& e = g.e;
         const int3 r = g.r;
-        const int ox = (tile % g.tiles.x) * kFillX;
-        const int oy = (tile / g.tiles.x % g.tiles.y) * kFillY;
-        const int oz = (tile / (g.tiles.x * g.tiles.y)) * kFillZ;
-        const int i = ox + threadIdx.x, j = oy + threadIdx.y;
-        unsigned mine = 0;  // bit z: voxel (i, j, oz + z) is unknown
-        if (i < e.nx && j < e.ny)
+        for (size_t t = GridThread(); t < count; t += GridThreads())
         {
-          for (int z = 0; z < kFillZ && oz + z < e.nz; z++)
-          {
-            const size_t v = (static_cast<size_t>(oz + z) * e.ny + j) * e.nx + i;
-            mine |= (g.state[v] == kFillUnknown ? 1u : 0u) << z;
-          }
-        }
-        if (!__syncthreads_or(mine != 0))
-        {
-          return;  // uniform in the block
-        }
-        const int hx = kFillX + 2 * r.x, hy = kFillY + 2 * r.y;
-        const int entries = static_cast<int>(TileEntries(r));
-        float* tileS = shared;
-        float* tileA = shared + entries;
-        float* tileB = shared + 2 * entries;
-        uint8_t* tileKnown = reinterpret_cast<uint8_t*>(shared + 3 * entries);
-        if (Tiled)
-        {
-          for (int t = threadIdx.y * kFillX + threadIdx.x; t < entries; t += kFillThreads)
-          {
-            const int x = ox + t % hx - r.x;
-            const int y = oy + t / hx % hy - r.y;
-            const int z = oz + t / (hx * hy) - r.z;
-            bool known = false;
-            if (x >= 0 && x < e.nx && y >= 0 && y < e.ny && z >= 0 && z < e.nz)
-            {
-              const size_t v = (static_cast<size_t>(z) * e.ny + y) * e.nx + x;
-              known = KnownBefore(g.state[v], p);
-              if (known)
-              {
-                tileS[t] = g.fixed[v];
-                tileA[t] = g.a[v];
-                tileB[t] = g.b[v];
-              }
-            }
-            tileKnown[t] = known;
-          }
-          __syncthreads();
-        }
-        for (int z = 0; z < kFillZ; z++)
-        {
-          if (!(mine & (1u << z)))
-          {
-            continue;
-          }
-          const int k = oz + z;
-          const size_t v = (static_cast<size_t>(k) * e.ny + j) * e.nx + i;
+          const size_t v = g.scratch.frontier[t];
+          const int i = static_cast<int>(v % e.nx);
+          const int j = static_cast<int>(v / e.nx % e.ny);
+          const int k = static_cast<int>(v / (static_cast<size_t>(e.nx) * e.ny));
           const float centre = g.fixed[v];
-          FillSums f;
-          const int z0 = max(k - r.z, 0), z1 = min(k + r.z, e.nz - 1);
-          const int y0 = max(j - r.y, 0), y1 = min(j + r.y, e.ny - 1);
           const int x0 = max(i - r.x, 0), x1 = min(i + r.x, e.nx - 1);
-          for (int zz = z0; zz <= z1; zz++)
+          FillSums f;
+          for (int zz = max(k - r.z, 0); zz <= min(k + r.z, e.nz - 1); zz++)
           {
-            for (int yy = y0; yy <= y1; yy++)
+            for (int yy = max(j - r.y, 0); yy <= min(j + r.y, e.ny - 1); yy++)
             {
-              if (Tiled)
+              const size_t row = static_cast<size_t>(zz) * e.ny + yy;
+              const uint32_t* words = known + row * g.rowWords;
+              for (int w = x0 / 32; w <= x1 / 32; w++)
               {
-                const int row = ((zz - oz + r.z) * hy + (yy - oy + r.y)) * hx - ox + r.x;
-                for (int xx = x0; xx <= x1; xx++)
+                uint32_t bits = words[w] & RangeBits(w, x0, x1);
+                while (bits != 0)
                 {
-                  if (tileKnown[row + xx])
-                  {
-                    AddNeighbour(tileS[row + xx], tileA[row + xx], tileB[row + xx], centre,
-                                 g.invH2, f);
-                  }
-                }
-              }
-              else
-              {
-                const size_t row = (static_cast<size_t>(zz) * e.ny + yy) * e.nx;
-                for (int xx = x0; xx <= x1; xx++)
-                {
-                  if (KnownBefore(g.state[row + xx], p))
-                  {
-                    AddNeighbour(g.fixed[row + xx], g.a[row + xx], g.b[row + xx], centre,
-                                 g.invH2, f);
-                  }
+                  const size_t n = row * e.nx + 32 * w + __ffs(bits) - 1;
+                  bits &= bits - 1;
+                  AddNeighbour(g.fixed[n], g.a[n], g.b[n], centre, g.invH2, f);
                 }
               }
             }
           }
-          if (f.known > 0)
-          {
-            g.a[v] = f.sumW > 0 ? f.sumWA / f.sumW : f.sumA / f.known;
-            g.b[v] = f.sumW > 0 ? f.sumWB / f.sumW : f.sumB / f.known;
-            g.state[v] = static_cast<uint16_t>(kFillKnown + p);
-            filled++;
-          }
-          else
-          {
-            unknown++;
-          }
-        }
-        if (Tiled)
-        {
-          __syncthreads();  // before the next tile overwrites the shared tile
+          // f.known >= 1: the frontier was found from the same known mask.
+          g.a[v] = f.sumW > 0 ? f.sumWA / f.sumW : f.sumA / f.known;
+          g.b[v] = f.sumW > 0 ? f.sumWB / f.sumW : f.sumB / f.known;
         }
       }
 
-      // Passes run while voxels are unknown and the previous pass filled some; the counters
-      // every block reads after a barrier are the same, so all leave the loop together.
-      template <bool Tiled>
+      // Passes run while voxels are unknown; a pass whose frontier is empty fills nothing and
+      // ends the fill (it counts as a pass, as on the CPU). The counters every block reads
+      // after a barrier are the same, so all leave the loop together. Pass p counts into
+      // pass[p % 3] (pass 0 is the mask, counted by the coefficients) and clears
+      // pass[(p + 1) % 3] for the next one.
       __global__ void __launch_bounds__(kFillThreads) FillKernel(FillArgs g)
       {
         if (Halted(g.halt))
         {
           return;
         }
-        extern __shared__ float shared[];
         cooperative_groups::grid_group grid = cooperative_groups::this_grid();
-        const bool leader = blockIdx.x == 0 && threadIdx.x == 0 && threadIdx.y == 0;
-        const int tiles = g.tiles.x * g.tiles.y * g.tiles.z;
-        FillPassCount before = LoadCount(g.progress->pass[0]);
+        const bool leader = blockIdx.x == 0 && threadIdx.x == 0;
         if (leader)
         {
-          g.progress->masked = before.unknown;
+          g.progress->pass[1] = FillPassCount{0, 0};
+          g.progress->pass[2] = FillPassCount{0, 0};
         }
-        int p = 1;
-        while (before.unknown > 0 && (p == 1 || before.filled > 0) && p <= kMaxFillPasses)
+        MarkStates(g);
+        grid.sync();
+        unsigned long long unknown = LoadCount(g.progress->pass[0]).unknown;
+        if (leader)
         {
-          if (leader)
+          g.progress->masked = unknown;
+        }
+        int p = 1, passes = 0;
+        while (unknown > 0)
+        {
+          FillPassCount& count = g.progress->pass[p % 3];
+          if (leader && p > 1)
           {
             g.progress->pass[(p + 1) % 3] = FillPassCount{0, 0};
           }
-          unsigned filled = 0, unknown = 0;
-          for (int tile = blockIdx.x; tile < tiles; tile += gridDim.x)
-          {
-            FillTile<Tiled>(g, tile, p, shared, filled, unknown);
-          }
-          CountWarp(filled, &g.progress->pass[p % 3].filled);
-          CountWarp(unknown, &g.progress->pass[p % 3].unknown);
+          FindFrontier(g, p, count);
           grid.sync();
-          before = LoadCount(g.progress->pass[p % 3]);
+          const FillPassCount found = LoadCount(count);
+          passes = p;
+          if (found.filled == 0)
+          {
+            break;  // no known voxel reaches the rest: they keep a = 1, b = 0
+          }
+          FillFrontier(g, p, found.filled);
+          grid.sync();  // before the next pass rewrites the list and the other known mask
+          unknown = found.unknown;
           p++;
         }
         if (leader)
         {
-          g.progress->passes = p - 1;
-          g.progress->unfilled = before.unknown;
+          g.progress->passes = passes;
+          g.progress->unfilled = unknown;
         }
       }
 
@@ -446,9 +511,14 @@ namespace disc
 
     FillLaunch PrepareFill(std::array<int, 3> fillRadius)
     {
+      if (fillRadius[0] < 0 || fillRadius[0] > 32 || fillRadius[1] < 0 || fillRadius[2] < 0)
+      {
+        throw Exception(ErrorKind::BadParameter,
+                        "CUDA back end: the fill radius along x must be in [0, 32]");
+      }
       FillLaunch launch;
       launch.radius = ToInt3(fillRadius);
-      int device = 0, cooperative = 0, processors = 0, sharedLimit = 0;
+      int device = 0, cooperative = 0, processors = 0;
       CheckCuda(cudaGetDevice(&device), "cudaGetDevice");
       CheckCuda(cudaDeviceGetAttribute(&cooperative, cudaDevAttrCooperativeLaunch, device),
                 "cudaDeviceGetAttribute");
@@ -458,25 +528,9 @@ namespace disc
       }
       CheckCuda(cudaDeviceGetAttribute(&processors, cudaDevAttrMultiProcessorCount, device),
                 "cudaDeviceGetAttribute");
-      CheckCuda(cudaDeviceGetAttribute(&sharedLimit, cudaDevAttrMaxSharedMemoryPerBlockOptin,
-                                       device),
-                "cudaDeviceGetAttribute");
-      // S, a, b (4 bytes each) and "known" (1 byte) per entry of the tile and its rim.
-      const size_t tileBytes = TileEntries(launch.radius) * 13;
-      const bool tiled = tileBytes <= static_cast<size_t>(sharedLimit);
-      const void* kernel = tiled ? reinterpret_cast<const void*>(&FillKernel<true>)
-                                 : reinterpret_cast<const void*>(&FillKernel<false>);
-      launch.sharedBytes = tiled ? tileBytes : 0;
-      if (tiled)
-      {
-        // The device's whole allowance, so that back ends with other radii can share the kernel.
-        CheckCuda(cudaFuncSetAttribute(kernel, cudaFuncAttributeMaxDynamicSharedMemorySize,
-                                       sharedLimit),
-                  "cudaFuncSetAttribute");
-      }
       int perProcessor = 0;
-      CheckCuda(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&perProcessor, kernel, kFillThreads,
-                                                              launch.sharedBytes),
+      CheckCuda(cudaOccupancyMaxActiveBlocksPerMultiprocessor(
+                  &perProcessor, reinterpret_cast<const void*>(&FillKernel), kFillThreads, 0),
                 "cudaOccupancyMaxActiveBlocksPerMultiprocessor");
       if (perProcessor < 1)
       {
@@ -487,20 +541,18 @@ namespace disc
     }
 
     void LaunchFill(const FillLaunch& launch, const float* fixed, Extent extent, float invH2,
-                    float* a, float* b, uint16_t* state, FillProgress* progress,
-                    const int* halt, cudaStream_t stream)
+                    float* a, float* b, const uint16_t* state, FillProgress* progress,
+                    const FillScratch& scratch, const int* halt, cudaStream_t stream)
     {
-      FillArgs args{fixed, extent, launch.radius, invH2, a, b, state, progress, halt,
-                    make_int3((extent.nx + kFillX - 1) / kFillX, (extent.ny + kFillY - 1) / kFillY,
-                              (extent.nz + kFillZ - 1) / kFillZ)};
-      const int tiles = args.tiles.x * args.tiles.y * args.tiles.z;
-      const dim3 grid(std::min(launch.blocks, tiles)), block(kFillX, kFillY);
+      const int rowWords = static_cast<int>(FillRowWords(extent.nx));
+      FillArgs args{fixed,    extent, launch.radius, invH2, a,        b,
+                    state,    progress, scratch,     halt,  rowWords, FillMaskWords(extent)};
+      // No more blocks than the largest phase (a thread per voxel of MarkStates) can use.
+      const size_t useful = (args.words * 32 + kFillThreads - 1) / kFillThreads;
+      const dim3 grid(static_cast<unsigned>(std::min<size_t>(launch.blocks, useful)));
       void* parameters[] = {&args};
-      const void* kernel = launch.sharedBytes > 0
-                             ? reinterpret_cast<const void*>(&FillKernel<true>)
-                             : reinterpret_cast<const void*>(&FillKernel<false>);
-      CheckCuda(cudaLaunchCooperativeKernel(kernel, grid, block, parameters, launch.sharedBytes,
-                                            stream),
+      CheckCuda(cudaLaunchCooperativeKernel(reinterpret_cast<const void*>(&FillKernel), grid,
+                                            dim3(kFillThreads), parameters, 0, stream),
                 "FillKernel");
     }
 

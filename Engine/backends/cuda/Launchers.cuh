@@ -32,13 +32,12 @@ namespace disc
       float* out[3];
     };
 
-    // Fill states (uint16 per voxel): outside the valid mask, known from the start, still
-    // unknown, or `kFillKnown + p`: filled by pass p (p >= 1). In pass p a neighbour counts
-    // as known when 1 <= state <= p, so a pass never sees what it fills itself (Jacobi).
+    // Fill states (uint16 per voxel), written with the coefficients: outside the valid mask,
+    // known from the start, or unknown (masked). The fill reads them and keeps its progress
+    // in the bit masks of FillScratch.
     constexpr uint16_t kFillOutside = 0;
     constexpr uint16_t kFillKnown = 1;
     constexpr uint16_t kFillUnknown = 0xFFFF;
-    constexpr int kMaxFillPasses = 0xFFFF - 2;
 
     struct FillPassCount
     {
@@ -57,13 +56,33 @@ namespace disc
       int passes;                   // passes run
     };
 
+    // The fill's bit masks: one bit per voxel, bit x % 32 of word x / 32 of each (y, z) row.
+    inline size_t FillRowWords(int nx)
+    {
+      return (static_cast<size_t>(nx) + 31) / 32;
+    }
+
+    inline size_t FillMaskWords(const Extent& e)
+    {
+      return FillRowWords(e.nx) * e.ny * e.nz;
+    }
+
+    // Device memory of the fill, sized for the largest level: the two known masks (known
+    // before pass p is known[p % 2]), the unknown mask (FillMaskWords each) and the list of
+    // the voxels one pass fills (a voxel index each, up to Extent::Count).
+    struct FillScratch
+    {
+      uint32_t* known[2];
+      uint32_t* unknown;
+      uint32_t* frontier;
+    };
+
     // The cooperative launch of the fill, sized once per back end and fill radius: as many
-    // blocks as are resident together, and the shared tile of S, a, b when it fits.
+    // blocks as are resident together.
     struct FillLaunch
     {
       int3 radius;
       int blocks = 0;
-      size_t sharedBytes = 0;  // 0: neighbours read from global memory (large radii)
     };
 
     // One iteration's sums, as the device records them for the host.
@@ -137,11 +156,11 @@ namespace disc
                             FillProgress* progress, const int* halt, cudaStream_t stream);
     // Eqs. 8-10: every Jacobi pass of the fill in one cooperative launch, passes separated by
     // grid-wide barriers, until no voxel is unknown or a pass fills none; then records
-    // masked, unfilled and passes in `progress`.
+    // masked, unfilled and passes in `progress`. Needs fillRadius[0] <= 32.
     FillLaunch PrepareFill(std::array<int, 3> fillRadius);
     void LaunchFill(const FillLaunch& launch, const float* fixed, Extent extent, float invH2,
-                    float* a, float* b, uint16_t* state, FillProgress* progress,
-                    const int* halt, cudaStream_t stream);
+                    float* a, float* b, const uint16_t* state, FillProgress* progress,
+                    const FillScratch& scratch, const int* halt, cudaStream_t stream);
     // S' = a S + b on valid voxels (S elsewhere); sums[0] += sum a, sums[1] += sum b (valid).
     void LaunchApplyCorrection(const float* fixed, const float* a, const float* b,
                                const uint8_t* valid, size_t count, float* corrected,
