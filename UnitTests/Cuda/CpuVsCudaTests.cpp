@@ -19,6 +19,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <string>
 
 namespace disc
 {
@@ -258,8 +259,8 @@ namespace disc
     EXPECT_GE(mostFillPasses, 2);  // the gas pocket takes more than one Jacobi pass
   }
 
-  // The generic coefficient kernel (patch radius 2), the fill's shared tile with opted-in
-  // shared memory (radius 6, 6, 3) and the fill without a tile (radius 10: too large for one).
+  // The generic coefficient kernel (patch radius 2) and fill radii beyond the default (6, 6, 3
+  // and 10, 10, 10: a box reaching across the 32-voxel words of the fill's bit masks).
   TEST_F(CpuVsCuda, NonDefaultPatchAndFillRadiiAgree)
   {
     const test::CudaTestPair pair = test::MakeCudaTestPair(kSize, kSpacing, true);
@@ -292,6 +293,123 @@ namespace disc
       Report("corrected (HU)", corrected);
       EXPECT_LT(a.fractionAbove, 2e-3);
       EXPECT_LT(corrected.fractionAbove, 2e-3);
+    }
+  }
+
+  namespace
+  {
+    // The test pair with a fill that needs many passes and cannot reach everything: a CBCT
+    // slab across the field of view 400 HU off the CT (masked by |W - S| > HU0 before DIR,
+    // filled from its two sides only), and a masked island of valid voxels walled off by
+    // invalid ones wider than the fill radius (never reached: a = 1, b = 0 stay).
+    struct FillCase
+    {
+      test::CudaTestPair pair;
+      std::vector<size_t> island;
+    };
+
+    FillCase MakeFillCase(const std::array<int, 3>& fillRadius)
+    {
+      FillCase c{test::MakeCudaTestPair(kSize, kSpacing, true), {}};
+      const Geometry& g = c.pair.cbct.geometry;
+      const std::array<int, 3> low{{20, 16, 8}}, high{{27, 23, 11}};  // the island
+      for (int k = 0; k < kSize[2]; k++)
+      {
+        for (int j = 0; j < kSize[1]; j++)
+        {
+          for (int i = 0; i < kSize[0]; i++)
+          {
+            const size_t v = g.Index(i, j, k);
+            const std::array<int, 3> at{{i, j, k}};
+            bool inIsland = true, inWall = true;
+            for (int axis = 0; axis < 3; axis++)
+            {
+              inIsland = inIsland && at[axis] >= low[axis] && at[axis] <= high[axis];
+              inWall = inWall && at[axis] >= low[axis] - fillRadius[axis] - 1 &&
+                       at[axis] <= high[axis] + fillRadius[axis] + 1;
+            }
+            if (inIsland)
+            {
+              c.pair.valid.voxels[v] = 1;
+              c.pair.cbct.voxels[v] = c.pair.ct.voxels[v] + 500;
+              c.island.push_back(v);
+            }
+            else if (inWall)
+            {
+              c.pair.valid.voxels[v] = 0;
+            }
+            else if (i >= 4 && i <= 19 && c.pair.valid.voxels[v])
+            {
+              c.pair.cbct.voxels[v] = c.pair.ct.voxels[v] + 400;
+            }
+          }
+        }
+      }
+      return c;
+    }
+  }
+
+  // The fill's passes, its unreachable voxels and both of its averages (weighted, and plain
+  // where every weight underflows: h = 1e-3 HU) on the same masks in both back ends.
+  TEST_F(CpuVsCuda, FillOverManyPassesAndUnreachableVoxelsAgrees)
+  {
+    for (const float h : {100.0f, 1e-3f})
+    {
+      for (const auto& radius : {std::array<int, 3>{{3, 3, 1}}, std::array<int, 3>{{1, 2, 2}}})
+      {
+        SCOPED_TRACE(std::to_string(h) + " " + std::to_string(radius[0]));
+        const FillCase c = MakeFillCase(radius);
+        CorrectionSettings settings;
+        settings.fillRadius = radius;
+        settings.fillH = h;
+        for (auto* backend : {cpu_.get(), cuda_.get()})
+        {
+          backend->SetInputs(c.pair.cbct, c.pair.ct, c.pair.valid);
+          backend->BeginLevel(c.pair.cbct.geometry, 1);
+          backend->WarpMoving();
+          backend->CorrectIntensity(settings);
+        }
+        const IterationStats sc = cpu_->ReadStats(), sg = cuda_->ReadStats();
+        std::cout << "  masked " << sc.maskedCount << ", passes " << sc.fillPasses
+                  << ", unfilled " << sc.unfilledCount << "\n";
+        EXPECT_GE(sc.fillPasses, 3);
+        EXPECT_GE(sc.unfilledCount, static_cast<double>(c.island.size()));
+        EXPECT_EQ(sc.fillPasses, sg.fillPasses);
+        EXPECT_EQ(sc.unfilledCount, sg.unfilledCount);
+        EXPECT_NEAR(sc.maskedCount, sg.maskedCount, 2e-3 * sc.validCount);
+        const Image aCpu = cpu_->DownloadA(), aCuda = cuda_->DownloadA();
+        const Image bCuda = cuda_->DownloadB();
+        for (size_t v : c.island)
+        {
+          ASSERT_EQ(aCuda.voxels[v], 1.0f);
+          ASSERT_EQ(bCuda.voxels[v], 0.0f);
+        }
+        const Difference a = Compare(aCpu.voxels, aCuda.voxels, 1e-3);
+        const Difference b = Compare(cpu_->DownloadB().voxels, bCuda.voxels, 0.5);
+        Report("a", a);
+        Report("b (HU)", b);
+        EXPECT_LT(a.fractionAbove, 2e-3);
+        EXPECT_LT(b.fractionAbove, 2e-3);
+      }
+    }
+  }
+
+  TEST_F(CpuVsCuda, FillRadiusBeyondTheBitMaskWindowIsRefused)
+  {
+    const test::CudaTestPair pair = test::MakeCudaTestPair(kSize, kSpacing, true);
+    cuda_->SetInputs(pair.cbct, pair.ct, pair.valid);
+    cuda_->BeginLevel(pair.cbct.geometry, 1);
+    cuda_->WarpMoving();
+    CorrectionSettings settings;
+    settings.fillRadius = {{33, 1, 1}};
+    try
+    {
+      cuda_->CorrectIntensity(settings);
+      FAIL() << "a fill radius of 33 along x was accepted";
+    }
+    catch (const Exception& e)
+    {
+      EXPECT_EQ(e.GetKind(), ErrorKind::BadParameter);
     }
   }
 
