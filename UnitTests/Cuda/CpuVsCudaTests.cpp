@@ -138,6 +138,35 @@ namespace disc
     }
   }
 
+  // Uploads and downloads go through page-locked chunks of 8 MiB: images of two chunks and a
+  // part (and a mask of less than one) come back exactly as they went in.
+  TEST_F(CpuVsCuda, ImagesOfSeveralStagingChunksRoundTripExactly)
+  {
+    Geometry g;
+    g.size = {{200, 200, 133}};  // 21.3 MB of floats
+    Image fixed(g), moving(g);
+    Mask valid(g, 1);
+    for (size_t v = 0; v < fixed.voxels.size(); v++)
+    {
+      fixed.voxels[v] = static_cast<float>(v % 65521) - 1000.25f;
+      moving.voxels[v] = static_cast<float>(v % 4093) * 0.5f;
+      valid.voxels[v] = v % 7 != 0;
+    }
+    cuda_->SetInputs(fixed, moving, valid);
+    cuda_->BeginLevel(g, 1);
+    EXPECT_EQ(cuda_->ReadStats().validCount,
+              static_cast<double>(std::count(valid.voxels.begin(), valid.voxels.end(), 1)));
+    EXPECT_EQ(cuda_->DownloadCorrected().voxels, fixed.voxels);  // S before any correction
+    cuda_->WarpMoving();  // a zero field samples M at the voxel centres
+    EXPECT_EQ(cuda_->DownloadWarped().voxels, moving.voxels);
+    const DisplacementField field = cuda_->DownloadField();
+    for (int c = 0; c < 3; c++)
+    {
+      EXPECT_TRUE(std::all_of(field.axis[c].begin(), field.axis[c].end(),
+                              [](float u) { return u == 0.0f; }));
+    }
+  }
+
   TEST_F(CpuVsCuda, PreparationStepsAgree)
   {
     const test::CudaTestPair pair = test::MakeCudaTestPair(kSize, kSpacing, true);

@@ -11,6 +11,7 @@ add_library(disc_cuda STATIC
   Pyramid.cu
   Reductions.cu
   Smoothing.cu
+  StagedCopy.cpp
   Warp.cu
 )
 target_include_directories(disc_cuda PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/../..)

@@ -5,6 +5,7 @@
 #include "../../PointwiseMath.h"
 #include "../../Pyramid.h"
 #include "CudaBackend.h"
+#include "StagedCopy.h"
 
 #include <algorithm>
 #include <cmath>
@@ -150,9 +151,9 @@ namespace disc
     }
 
     cudaStream_t s = stream_.Get();
-    fullFixed_.Upload(fixed.voxels.data(), n, s);
-    fullMoving_.Upload(moving.voxels.data(), n, s);
-    fullValid_.Upload(valid.voxels.data(), n, s);
+    cuda::UploadStaged(fullFixed_.Get(), fixed.voxels.data(), n * sizeof(float), s);
+    cuda::UploadStaged(fullMoving_.Get(), moving.voxels.data(), n * sizeof(float), s);
+    cuda::UploadStaged(fullValid_.Get(), valid.voxels.data(), n, s);
     stream_.Synchronize("upload of the inputs");
   }
 
@@ -533,10 +534,8 @@ namespace disc
   Image CudaBackend::DownloadImage(const float* device) const
   {
     Image image(grid_);
-    CheckCuda(cudaMemcpyAsync(image.voxels.data(), device, image.voxels.size() * sizeof(float),
-                              cudaMemcpyDeviceToHost, stream_.Get()),
-              "download of an image");
-    stream_.Synchronize("download of an image");
+    cuda::DownloadStaged(image.voxels.data(), device, image.voxels.size() * sizeof(float),
+                         stream_.Get());
     return image;
   }
 
@@ -546,12 +545,9 @@ namespace disc
     DisplacementField field(grid_);
     for (int c = 0; c < 3; c++)
     {
-      CheckCuda(cudaMemcpyAsync(field.axis[c].data(), Field(c),
-                                field.axis[c].size() * sizeof(float), cudaMemcpyDeviceToHost,
-                                stream_.Get()),
-                "download of the field");
+      cuda::DownloadStaged(field.axis[c].data(), Field(c), field.axis[c].size() * sizeof(float),
+                           stream_.Get());
     }
-    stream_.Synchronize("download of the field");
     return field;
   }
 

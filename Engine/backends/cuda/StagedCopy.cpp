@@ -1,0 +1,129 @@
+#include "StagedCopy.h"
+
+#include "CudaCheck.h"
+#include "PinnedBuffer.h"
+
+#include <algorithm>
+#include <cstring>
+#include <mutex>
+
+namespace disc
+{
+  namespace cuda
+  {
+    namespace
+    {
+      // Large enough that a copy is DMA-bound, small enough to pin quickly once per process.
+      constexpr size_t kChunkBytes = size_t(8) << 20;
+
+      class Staging
+      {
+      public:
+        Staging() :
+          chunks_{PinnedBuffer<unsigned char>(kChunkBytes), PinnedBuffer<unsigned char>(kChunkBytes)}
+        {
+          for (auto& event : done_)
+          {
+            CheckCuda(cudaEventCreateWithFlags(&event, cudaEventDisableTiming), "cudaEventCreate");
+          }
+        }
+
+        ~Staging()
+        {
+          for (auto& event : done_)
+          {
+            cudaEventDestroy(event);  // may already be gone at exit: nothing to report
+          }
+        }
+
+        Staging(const Staging&) = delete;
+        Staging& operator=(const Staging&) = delete;
+
+        // Chunk c goes through buffer c % 2; before a buffer is reused, the copy of the chunk
+        // it held (two chunks back) has finished.
+        void Download(unsigned char* host, const unsigned char* device, size_t bytes,
+                      cudaStream_t stream)
+        {
+          const size_t chunks = (bytes + kChunkBytes - 1) / kChunkBytes;
+          for (size_t c = 0; c < chunks + 2; c++)
+          {
+            if (c >= 2 && c - 2 < chunks)
+            {
+              const size_t previous = c - 2;
+              Wait(previous % 2);
+              std::memcpy(host + previous * kChunkBytes, chunks_[previous % 2].Get(),
+                          Length(previous, bytes));
+            }
+            if (c < chunks)
+            {
+              CheckCuda(cudaMemcpyAsync(chunks_[c % 2].Get(), device + c * kChunkBytes,
+                                        Length(c, bytes), cudaMemcpyDeviceToHost, stream),
+                        "download");
+              CheckCuda(cudaEventRecord(done_[c % 2], stream), "cudaEventRecord");
+            }
+          }
+        }
+
+        void Upload(unsigned char* device, const unsigned char* host, size_t bytes,
+                    cudaStream_t stream)
+        {
+          const size_t chunks = (bytes + kChunkBytes - 1) / kChunkBytes;
+          for (size_t c = 0; c < chunks; c++)
+          {
+            if (c >= 2)
+            {
+              Wait(c % 2);
+            }
+            std::memcpy(chunks_[c % 2].Get(), host + c * kChunkBytes, Length(c, bytes));
+            CheckCuda(cudaMemcpyAsync(device + c * kChunkBytes, chunks_[c % 2].Get(),
+                                      Length(c, bytes), cudaMemcpyHostToDevice, stream),
+                      "upload");
+            CheckCuda(cudaEventRecord(done_[c % 2], stream), "cudaEventRecord");
+          }
+          for (size_t c = chunks > 2 ? chunks - 2 : 0; c < chunks; c++)
+          {
+            Wait(c % 2);  // the buffers are free for the next copy
+          }
+        }
+
+        std::mutex mutex;
+
+      private:
+        static size_t Length(size_t chunk, size_t bytes)
+        {
+          return std::min(kChunkBytes, bytes - chunk * kChunkBytes);
+        }
+
+        void Wait(size_t buffer)
+        {
+          CheckCuda(cudaEventSynchronize(done_[buffer]), "staged copy");
+        }
+
+        PinnedBuffer<unsigned char> chunks_[2];
+        cudaEvent_t done_[2] = {nullptr, nullptr};
+      };
+
+      Staging& ProcessStaging()
+      {
+        static Staging staging;  // pinned once, on the first copy
+        return staging;
+      }
+    }
+
+    void DownloadStaged(void* host, const void* device, size_t bytes, cudaStream_t stream)
+    {
+      Staging& staging = ProcessStaging();
+      std::lock_guard<std::mutex> lock(staging.mutex);
+      staging.Download(static_cast<unsigned char*>(host),
+                       static_cast<const unsigned char*>(device), bytes, stream);
+    }
+
+    void UploadStaged(void* device, const void* host, size_t bytes, cudaStream_t stream)
+    {
+      Staging& staging = ProcessStaging();
+      std::lock_guard<std::mutex> lock(staging.mutex);
+      staging.Upload(static_cast<unsigned char*>(device),
+                     static_cast<const unsigned char*>(host), bytes, stream);
+    }
+  }
+}
