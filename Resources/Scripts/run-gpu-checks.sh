@@ -1,21 +1,115 @@
 #!/usr/bin/env bash
-# On a GPU machine without Debian's ITK/DCMTK/Orthanc packages (the team's device machine):
-# builds the engine, the CUDA back end, its CPU-vs-CUDA tests and disc-bench, runs the tests,
-# then the benchmark. Logs and bench.json go to $1 (default: ./gpu-checks); extra arguments go to
-# disc-bench (e.g. --sizes 256x256x68 --repeat 1).
+# On a GPU machine without Debian's ITK/DCMTK/Orthanc packages (the team's device machine), in
+# about 8 minutes: builds the CUDA back end's CPU-vs-CUDA tests and disc-bench, runs the tests,
+# the benchmark, the same benchmark of a baseline source tree when there is one (built the same
+# way, run in the same call, so the two compare on one card), and compute-sanitizer's memcheck
+# and racecheck on a short subset of the tests when compute-sanitizer is there.
+#
+#   run-gpu-checks.sh [OUT] [disc-bench arguments...]
+#
+# SKIP_BASELINE=1 / SKIP_SANITIZER=1 leave those parts out.
+# OUT (default: $OUT, else ./gpu-checks) receives device.txt, tests.log/.json, bench.log/.json,
+# baseline-bench.log/.json, memcheck.log, racecheck.log and summary.txt. The baseline is
+# $BASELINE_SRC, else ./gpu-baseline under the repository root, else the commit $BASELINE
+# (default 92cddcb) when git history is at hand; make one with
+#   git archive 92cddcb --prefix=gpu-baseline/ | tar -x
+# in the repository root (an untracked folder travels with the working tree).
 set -uo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
-out="${1:-$PWD/gpu-checks}"
+out="${1:-${OUT:-$PWD/gpu-checks}}"
 shift || true
 build="${BUILD_DIR:-/tmp/disc-gpu-build}"
+baseline_build="${BASELINE_BUILD_DIR:-/tmp/disc-gpu-baseline-build}"
+jobs="$(nproc)"
 mkdir -p "$out"
+start=$SECONDS
+stamp() { echo "[$((SECONDS - start)) s] $*" | tee -a "$out/summary.txt"; }
+
+configure_and_build() {  # source build log targets...
+  local src="$1" dir="$2" log="$3"
+  shift 3
+  cmake -S "$src" -B "$dir" -DCMAKE_BUILD_TYPE=Release -DDISC_WITH_ITK=OFF \
+    -DDISC_WITH_PLUGIN=OFF > "$log" 2>&1 &&
+    cmake --build "$dir" --target "$@" -j "$jobs" >> "$log" 2>&1
+}
 
 nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$out/device.txt"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release -DDISC_WITH_ITK=OFF \
-  -DDISC_WITH_PLUGIN=OFF > "$out/configure.log" 2>&1 || { tail -20 "$out/configure.log"; exit 1; }
-cmake --build "$build" --target disc-cuda-tests disc-bench -j "$(nproc)" > "$out/build.log" 2>&1 ||
-  { grep -B2 -A5 error "$out/build.log" | head -60; exit 1; }
-"$build/UnitTests/Cuda/disc-cuda-tests" 2>&1 | tee "$out/tests.log" | grep -vE "^\[ +(RUN|OK) "
+: > "$out/summary.txt"
+
+# The baseline builds alongside this tree (the builds are done before anything is timed).
+baseline_src="${BASELINE_SRC:-$root/gpu-baseline}"
+if [ ! -d "$baseline_src" ] && git -C "$root" cat-file -e "${BASELINE:-92cddcb}^{commit}" 2>/dev/null; then
+  baseline_src=/tmp/disc-gpu-baseline-src
+  rm -rf "$baseline_src" && mkdir -p "$baseline_src"
+  git -C "$root" archive "${BASELINE:-92cddcb}" | tar -x -C "$baseline_src"
+fi
+baseline_pid=""
+if [ "${SKIP_BASELINE:-0}" = 0 ] && [ -d "$baseline_src" ]; then
+  stamp "building the baseline $baseline_src (in the background)"
+  configure_and_build "$baseline_src" "$baseline_build" "$out/baseline-build.log" disc-bench &
+  baseline_pid=$!
+else
+  echo "no baseline (SKIP_BASELINE=1, or no BASELINE_SRC / ./gpu-baseline)" | tee -a "$out/summary.txt"
+fi
+
+stamp "building $root"
+if ! configure_and_build "$root" "$build" "$out/build.log" disc-cuda-tests disc-bench; then
+  grep -B2 -A5 -E "error|Error" "$out/build.log" | head -60
+  exit 1
+fi
+
+stamp "disc-cuda-tests"
+timeout 200 "$build/UnitTests/Cuda/disc-cuda-tests" --gtest_output="json:$out/tests.json" 2>&1 |
+  tee "$out/tests.log" | grep -vE "^\[ +(RUN|OK) "
 tests=${PIPESTATUS[0]}
-"$build/Tools/disc-bench/disc-bench" --json "$out/bench.json" "$@" 2>&1 | tee "$out/bench.log"
+grep -E "^\[  (PASSED|FAILED) " "$out/tests.log" | tee -a "$out/summary.txt"
+
+baseline_built=0
+if [ -n "$baseline_pid" ]; then
+  if wait "$baseline_pid"; then
+    baseline_built=1
+  else
+    echo "baseline build failed (see baseline-build.log)" | tee -a "$out/summary.txt"
+  fi
+fi
+
+# Both benchmarks back to back, nothing else running.
+stamp "disc-bench $*"
+timeout 150 "$build/Tools/disc-bench/disc-bench" --json "$out/bench.json" "$@" > "$out/bench.log" 2>&1
+echo "disc-bench exit status $?" | tee -a "$out/summary.txt"
+if [ "$baseline_built" = 1 ]; then
+  stamp "baseline disc-bench (no CPU DISC) $*"
+  timeout 120 "$baseline_build/Tools/disc-bench/disc-bench" --cpu-max-voxels 0 \
+    --json "$out/baseline-bench.json" "$@" > "$out/baseline-bench.log" 2>&1
+  echo "baseline disc-bench exit status $?" | tee -a "$out/summary.txt"
+fi
+
+sanitizer="$(command -v compute-sanitizer || ls /usr/local/cuda/bin/compute-sanitizer 2>/dev/null)"
+if [ "${SKIP_SANITIZER:-0}" = 0 ] && [ -n "$sanitizer" ]; then
+  short="CpuVsCuda.EveryStepOfAnIterationAgrees:CpuVsCuda.NonDefaultPatchAndFillRadiiAgree"
+  short="$short:CpuVsCuda.FillOverManyPassesAndUnreachableVoxelsAgrees"
+  short="$short:CpuVsCuda.AStopInsideABatchKeepsTheLastFieldWithoutSmoothing"
+  short="$short:CpuVsCuda.GraphsChangeNothing"
+  for tool in memcheck racecheck; do
+    stamp "compute-sanitizer --tool $tool"
+    timeout 90 "$sanitizer" --tool "$tool" --error-exitcode 3 \
+      "$build/UnitTests/Cuda/disc-cuda-tests" --gtest_filter="$short" > "$out/$tool.log" 2>&1
+    echo "$tool exit status $? (0 clean, 3 errors found, 124 timed out)" | tee -a "$out/summary.txt"
+    grep -E "ERROR SUMMARY|RACECHECK SUMMARY|Hazard|Error:|^\[  (PASSED|FAILED) " "$out/$tool.log" |
+      sort | uniq -c | head -10 | tee -a "$out/summary.txt"
+  done
+else
+  echo "compute-sanitizer skipped (SKIP_SANITIZER=1 or not on this machine)" | tee -a "$out/summary.txt"
+fi
+
+# The figures issue #15 asks for, this tree first, then the baseline.
+for log in bench baseline-bench; do
+  [ -f "$out/$log.log" ] || continue
+  {
+    echo "== $log"
+    grep -E "^case|CUDA DISC|CUDA plain demons|CPU DISC |before the levels|level [0-9] \(|DISC iteration at full|fill \(all passes\)|CPU vs CUDA|SetInputs|ValidMeans|MedianPatchRatio|BeginLevel|WarpMoving|Download|one image" "$out/$log.log"
+  } >> "$out/summary.txt"
+done
+stamp "done"
+cat "$out/summary.txt"
 exit "$tests"

@@ -9,6 +9,7 @@ add_executable(disc-bench
   BenchCase.cpp
   BenchRuns.cpp
   KernelBandwidth.cpp
+  OutsideLevels.cpp
 )
 target_link_libraries(disc-bench PRIVATE disc_core disc_testbed disc_cli CUDA::cudart)
 target_compile_options(disc-bench PRIVATE -Wall -Wextra)

@@ -142,14 +142,16 @@ namespace disc
       }));
       // W, S (8) and valid (1) read; a, b (8) and the fill state (2) written.
       add("coefficients+mask", 19, timer.Median(s, repetitions, coefficients));
-      // Per pass: the fill state (2) read; masked voxels' neighbourhoods come on top.
+      // The fill state (2) read once; per pass the known and unknown bit masks read and
+      // written (4 x 1/8); masked voxels' neighbourhoods come on top.
       const double fillMs = timer.Median(s, repetitions, fill, coefficients);
+      report.fillMs = fillMs;
       cuda::FillProgress counts{};
       progress.Download(&counts, 1, s);
       stream.Synchronize("fill counters");
       report.fillPasses = counts.passes;
       report.maskedFraction = static_cast<double>(counts.masked) / static_cast<double>(n);
-      add("fill (all passes)", 2.0 * std::max(1, report.fillPasses), fillMs);
+      add("fill (all passes)", 2.0 + 0.5 * report.fillPasses, fillMs);
       // S, a, b (12) and valid (1) read; S' (4) written.
       add("apply a S + b", 17, timer.Median(s, repetitions, [&]() {
         cuda::LaunchApplyCorrection(fixed.Get(), a.Get(), b.Get(), valid.Get(), n,

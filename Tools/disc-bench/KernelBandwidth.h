@@ -25,6 +25,7 @@ namespace disc
       double peakGBs = 0;       // memory clock x bus width x 2 (datasheet figure)
       double copyGBs = 0;       // cudaMemcpy device to device, read + write
       int fillPasses = 0;       // passes the fill ran on this case's first iteration
+      double fillMs = 0;        // and its time, all passes
       double maskedFraction = 0;  // voxels the mask rejected there, over all voxels
       std::vector<KernelTiming> kernels;
       double iterationBytesPerVoxel = 0;  // one DISC iteration, as the kernels are split

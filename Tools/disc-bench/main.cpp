@@ -5,6 +5,7 @@
 #include "BenchRuns.h"
 #include "JsonWriter.h"
 #include "KernelBandwidth.h"
+#include "OutsideLevels.h"
 
 #include "Exception.h"
 #include "NumberOption.h"
@@ -123,9 +124,12 @@ namespace
       std::printf("  (%7.1fx the published %.0f s)", published / run.wallSeconds, published);
     }
     std::printf("  field error vs truth %.3f mm\n", run.meanTruthErrorMm);
+    const double outside = run.beforeLevelsSeconds + run.afterLevelsSeconds;
     std::printf("      before the levels (upload, mean match, median(a)): %.1f ms; after them "
-                "(final warp, downloads): %.1f ms\n",
-                1e3 * run.beforeLevelsSeconds, 1e3 * run.afterLevelsSeconds);
+                "(final warp, downloads): %.1f ms; outside the levels: %.1f%% of the engine's "
+                "time\n",
+                1e3 * run.beforeLevelsSeconds, 1e3 * run.afterLevelsSeconds,
+                100 * outside / run.engineSeconds);
     for (const LevelSummary& level : run.levels)
     {
       std::printf("      level %d (%s): %3d iterations, %8.3f ms/iteration\n", level.level,
@@ -142,6 +146,8 @@ namespace
     json.Number("engineSeconds", run.engineSeconds);
     json.Number("beforeLevelsSeconds", run.beforeLevelsSeconds);
     json.Number("afterLevelsSeconds", run.afterLevelsSeconds);
+    json.Number("outsideLevelsShare",
+                (run.beforeLevelsSeconds + run.afterLevelsSeconds) / run.engineSeconds);
     json.Number("publishedSeconds", published);
     json.Number("speedupVsPublished", published > 0 ? published / run.wallSeconds : NAN);
     json.Number("meanTruthErrorMm", run.meanTruthErrorMm);
@@ -268,6 +274,21 @@ int main(int argc, char** argv)
         continue;
       }
 
+      const std::vector<StepTiming> steps = TimeOutsideLevels(c, options.repeat);
+      std::printf("  outside the levels, CUDA back end step by step (median of %d, a fresh back "
+                  "end each):\n",
+                  options.repeat);
+      json.BeginArray("outsideLevelSteps");
+      for (const StepTiming& step : steps)
+      {
+        std::printf("      %-50s %8.2f ms\n", step.name.c_str(), step.ms);
+        json.BeginObject();
+        json.String("name", step.name);
+        json.Number("ms", step.ms);
+        json.EndObject();
+      }
+      json.EndArray();
+
       const BandwidthReport bw = MeasureKernels(c, options.kernelRepetitions);
       std::printf("  kernels on %s: datasheet peak %.0f GB/s, device copy %.0f GB/s\n",
                   bw.device.c_str(), bw.peakGBs, bw.copyGBs);
@@ -279,10 +300,10 @@ int main(int argc, char** argv)
       }
       const double fullLevelMs = cudaDisc.levels.empty() ? NAN : cudaDisc.levels.back().msPerIteration;
       std::printf("  DISC iteration at full resolution: %.1f B/voxel -> floor %.3f ms at copy "
-                  "bandwidth; kernels %.3f ms; measured %.3f ms (%.2fx the floor); fill %d passes "
-                  "over %.0f%% masked voxels\n",
+                  "bandwidth; kernels %.3f ms; measured %.3f ms (%.2fx the floor, target 2x); "
+                  "fill %.3f ms, %d passes over %.0f%% masked voxels\n",
                   bw.iterationBytesPerVoxel, bw.iterationFloorMs, bw.iterationKernelMs,
-                  fullLevelMs, fullLevelMs / bw.iterationFloorMs, bw.fillPasses,
+                  fullLevelMs, fullLevelMs / bw.iterationFloorMs, bw.fillMs, bw.fillPasses,
                   100 * bw.maskedFraction);
       json.BeginObject("kernels");
       json.String("device", bw.device);
@@ -294,6 +315,8 @@ int main(int argc, char** argv)
       json.Number("iterationFloorMs", bw.iterationFloorMs);
       json.Number("iterationKernelMs", bw.iterationKernelMs);
       json.Number("iterationMeasuredMs", fullLevelMs);
+      json.Number("iterationOverFloor", fullLevelMs / bw.iterationFloorMs);
+      json.Number("fillMs", bw.fillMs);
       json.BeginArray("list");
       for (const KernelTiming& k : bw.kernels)
       {
