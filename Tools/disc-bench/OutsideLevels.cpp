@@ -86,10 +86,9 @@ namespace disc
                     "pageable download");
           sink = image.voxels[n / 2];
         });
-        step("one image: vector + staged copy", [&]() {
-          Image image(g);
-          cuda::DownloadStaged(image.voxels.data(), device.Get(), n * sizeof(float),
-                               stream.Get());
+        step("one image: staged copy appended to a reserved vector", [&]() {
+          Image image;
+          cuda::DownloadStaged(image.voxels, device.Get(), n, stream.Get());
           sink = image.voxels[n / 2];
         });
         PinnedBuffer<float> pinned(n);

@@ -533,20 +533,20 @@ namespace disc
 
   Image CudaBackend::DownloadImage(const float* device) const
   {
-    Image image(grid_);
-    cuda::DownloadStaged(image.voxels.data(), device, image.voxels.size() * sizeof(float),
-                         stream_.Get());
+    Image image;
+    image.geometry = grid_;
+    cuda::DownloadStaged(image.voxels, device, grid_.VoxelCount(), stream_.Get());
     return image;
   }
 
   DisplacementField CudaBackend::DownloadField()
   {
     RequireLevel("DownloadField");
-    DisplacementField field(grid_);
+    DisplacementField field;
+    field.geometry = grid_;
     for (int c = 0; c < 3; c++)
     {
-      cuda::DownloadStaged(field.axis[c].data(), Field(c), field.axis[c].size() * sizeof(float),
-                           stream_.Get());
+      cuda::DownloadStaged(field.axis[c], Field(c), grid_.VoxelCount(), stream_.Get());
     }
     return field;
   }

@@ -13,7 +13,8 @@ namespace disc
   {
     namespace
     {
-      // Large enough that a copy is DMA-bound, small enough to pin quickly once per process.
+      // Large enough that a copy is DMA-bound, small enough to pin quickly once per process;
+      // a whole number of floats.
       constexpr size_t kChunkBytes = size_t(8) << 20;
 
       class Staging
@@ -41,9 +42,11 @@ namespace disc
 
         // Chunk c goes through buffer c % 2; before a buffer is reused, the copy of the chunk
         // it held (two chunks back) has finished.
-        void Download(unsigned char* host, const unsigned char* device, size_t bytes,
+        void Download(std::vector<float>& into, const unsigned char* device, size_t bytes,
                       cudaStream_t stream)
         {
+          into.clear();
+          into.reserve(bytes / sizeof(float));
           const size_t chunks = (bytes + kChunkBytes - 1) / kChunkBytes;
           for (size_t c = 0; c < chunks + 2; c++)
           {
@@ -51,8 +54,8 @@ namespace disc
             {
               const size_t previous = c - 2;
               Wait(previous % 2);
-              std::memcpy(host + previous * kChunkBytes, chunks_[previous % 2].Get(),
-                          Length(previous, bytes));
+              const float* chunk = reinterpret_cast<const float*>(chunks_[previous % 2].Get());
+              into.insert(into.end(), chunk, chunk + Length(previous, bytes) / sizeof(float));
             }
             if (c < chunks)
             {
@@ -110,12 +113,13 @@ namespace disc
       }
     }
 
-    void DownloadStaged(void* host, const void* device, size_t bytes, cudaStream_t stream)
+    void DownloadStaged(std::vector<float>& into, const float* device, size_t count,
+                        cudaStream_t stream)
     {
       Staging& staging = ProcessStaging();
       std::lock_guard<std::mutex> lock(staging.mutex);
-      staging.Download(static_cast<unsigned char*>(host),
-                       static_cast<const unsigned char*>(device), bytes, stream);
+      staging.Download(into, reinterpret_cast<const unsigned char*>(device),
+                       count * sizeof(float), stream);
     }
 
     void UploadStaged(void* device, const void* host, size_t bytes, cudaStream_t stream)

@@ -1,18 +1,22 @@
 #pragma once
 // Copies between device memory and pageable host memory (the engine's std::vector images)
 // through page-locked chunks that every back end of the process reuses: the DMA of one chunk
-// overlaps the host copy of the other, and no download pins or allocates anything.
+// overlaps the host copy of the other, and no copy pins page-locked memory of its own.
 #include <cuda_runtime_api.h>
 
 #include <cstddef>
+#include <vector>
 
 namespace disc
 {
   namespace cuda
   {
-    // Both return when `host` may be used (download: holds the data; upload: may be freed);
-    // work queued on `stream` before them is ordered before the copy.
-    void DownloadStaged(void* host, const void* device, size_t bytes, cudaStream_t stream);
+    // Replaces `into` with `count` floats from `device`, appended chunk by chunk into memory
+    // reserved for them (so the host writes each page once: no zero fill before the copy).
+    // Returns when `into` holds the data; work queued on `stream` before it comes first.
+    void DownloadStaged(std::vector<float>& into, const float* device, size_t count,
+                        cudaStream_t stream);
+    // Returns when `host` may be changed or freed.
     void UploadStaged(void* device, const void* host, size_t bytes, cudaStream_t stream);
   }
 }
