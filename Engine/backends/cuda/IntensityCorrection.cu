@@ -285,6 +285,13 @@ namespace disc
         }
       }
 
+      // The known mask of pass p (selected, not indexed, so the arguments stay in their own
+      // memory instead of being copied to the stack).
+      __device__ inline uint32_t* KnownMask(const FillArgs& g, int p)
+      {
+        return p % 2 == 0 ? g.scratch.known[0] : g.scratch.known[1];
+      }
+
       // Grid-stride over `count` items rounded up to whole warps, so that every lane of a warp
       // runs the same iterations (the warp-collective helpers above need all of them).
       __device__ inline size_t GridThread()
@@ -322,8 +329,8 @@ namespace disc
       // count.filled counts the frontier, count.unknown the voxels left unknown.
       __device__ void FindFrontier(const FillArgs& g, int p, FillPassCount& count)
       {
-        const uint32_t* known = g.scratch.known[p % 2];
-        uint32_t* knownNext = g.scratch.known[(p + 1) % 2];
+        const uint32_t* known = KnownMask(g, p);
+        uint32_t* knownNext = KnownMask(g, p + 1);
         const Extent& e = g.e;
         const size_t threads = (g.words + 31) / 32 * 32;
         for (size_t w = GridThread(); w < threads; w += GridThreads())
@@ -367,7 +374,7 @@ namespace disc
       // of the a, b written here is read in this pass (Jacobi).
       __device__ void FillFrontier(const FillArgs& g, int p, size_t count)
       {
-        const uint32_t* known = g.scratch.known[p % 2];
+        const uint32_t* known = KnownMask(g, p);
         const Extent& e = g.e;
         const int3 r = g.r;
         for (size_t t = GridThread(); t < count; t += GridThreads())
