@@ -50,6 +50,15 @@ namespace disc
     double stopEpsilon = 1e-4;
   };
 
+  // The results a caller downloads after the last level (IBackend::ExpectDownloads).
+  struct DownloadSet
+  {
+    bool field = true;
+    bool warped = true;
+    bool corrected = true;
+    bool maps = true;  // a and b
+  };
+
   class IBackend
   {
   public:
@@ -92,6 +101,11 @@ namespace disc
     virtual std::vector<IterationStats> RunIterations(const IterationSettings& settings,
                                                       int count,
                                                       const std::vector<double>& recentL);
+
+    // A hint, given before the first BeginLevel: which results will be downloaded at full
+    // resolution, so that a back end can prepare their host memory while the levels run
+    // (every download works without it; the default prepares nothing).
+    virtual void ExpectDownloads(const DownloadSet&) {}
 
     // Results on the current level's grid (full resolution after the last level).
     virtual DisplacementField DownloadField() = 0;   // components along the image axes, mm

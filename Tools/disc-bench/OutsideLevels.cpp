@@ -10,7 +10,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <functional>
+#include <thread>
 
 namespace disc
 {
@@ -59,6 +61,14 @@ namespace disc
         step("BeginLevel (full resolution, inside the levels)", [&]() {
           backend->BeginLevel(g, 1);
         });
+        step("32 DISC iterations (inside the levels)", [&]() {
+          IterationSettings settings;
+          settings.correct = true;
+          backend->RunIterations(settings, 32, std::vector<double>(settings.stopWindow, NAN));
+        });
+        // A registration's levels last longer than that: the host memory the back end
+        // prepares for the downloads meanwhile is ready when they start.
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
         step("final WarpMoving", [&]() {
           backend->WarpMoving();
           backend->ReadStats();  // waits for the warp

@@ -139,7 +139,9 @@ namespace disc
   }
 
   // Uploads and downloads go through page-locked chunks of 8 MiB: images of two chunks and a
-  // part (and a mask of less than one) come back exactly as they went in.
+  // part (and a mask of less than one) come back exactly as they went in, into host memory the
+  // back end prepared during the level (all of it by default, only the field's with the hint
+  // below: the other downloads allocate their own).
   TEST_F(CpuVsCuda, ImagesOfSeveralStagingChunksRoundTripExactly)
   {
     Geometry g;
@@ -152,18 +154,29 @@ namespace disc
       moving.voxels[v] = static_cast<float>(v % 4093) * 0.5f;
       valid.voxels[v] = v % 7 != 0;
     }
-    cuda_->SetInputs(fixed, moving, valid);
-    cuda_->BeginLevel(g, 1);
-    EXPECT_EQ(cuda_->ReadStats().validCount,
-              static_cast<double>(std::count(valid.voxels.begin(), valid.voxels.end(), 1)));
-    EXPECT_EQ(cuda_->DownloadCorrected().voxels, fixed.voxels);  // S before any correction
-    cuda_->WarpMoving();  // a zero field samples M at the voxel centres
-    EXPECT_EQ(cuda_->DownloadWarped().voxels, moving.voxels);
-    const DisplacementField field = cuda_->DownloadField();
-    for (int c = 0; c < 3; c++)
+    DownloadSet fieldOnly;
+    fieldOnly.warped = fieldOnly.corrected = fieldOnly.maps = false;
+    for (const bool hint : {false, true})
     {
-      EXPECT_TRUE(std::all_of(field.axis[c].begin(), field.axis[c].end(),
-                              [](float u) { return u == 0.0f; }));
+      SCOPED_TRACE(hint);
+      if (hint)
+      {
+        cuda_ = CreateCudaBackend(LogSink());
+        cuda_->ExpectDownloads(fieldOnly);
+      }
+      cuda_->SetInputs(fixed, moving, valid);
+      cuda_->BeginLevel(g, 1);
+      EXPECT_EQ(cuda_->ReadStats().validCount,
+                static_cast<double>(std::count(valid.voxels.begin(), valid.voxels.end(), 1)));
+      EXPECT_EQ(cuda_->DownloadCorrected().voxels, fixed.voxels);  // S before any correction
+      cuda_->WarpMoving();  // a zero field samples M at the voxel centres
+      EXPECT_EQ(cuda_->DownloadWarped().voxels, moving.voxels);
+      EXPECT_EQ(cuda_->DownloadA().voxels, std::vector<float>(fixed.voxels.size(), 1.0f));
+      const DisplacementField field = cuda_->DownloadField();
+      for (int c = 0; c < 3; c++)
+      {
+        EXPECT_EQ(field.axis[c], std::vector<float>(fixed.voxels.size(), 0.0f));
+      }
     }
   }
 

@@ -221,6 +221,12 @@ namespace disc
     }
     const cuda::Extent previous = extent_;
     const int previousShrink = shrink_;
+    if (previousShrink == 0)
+    {
+      // The first level: the host memory of the final downloads is prepared while it runs.
+      const DownloadSet& d = downloads_;
+      hostImages_.Start(full_.Count(), 3 * d.field + d.warped + d.corrected + 2 * d.maps);
+    }
     SetLevelGrid(grid, shrink);
     SelectLevelImages();
     CarryField(previous, previousShrink);
@@ -531,10 +537,21 @@ namespace disc
     return stats;
   }
 
-  Image CudaBackend::DownloadImage(const float* device) const
+  void CudaBackend::ExpectDownloads(const DownloadSet& downloads)
+  {
+    downloads_ = downloads;
+  }
+
+  std::vector<float> CudaBackend::HostImage()
+  {
+    return hostImages_.Take(grid_.VoxelCount());
+  }
+
+  Image CudaBackend::DownloadImage(const float* device)
   {
     Image image;
     image.geometry = grid_;
+    image.voxels = HostImage();
     cuda::DownloadStaged(image.voxels, device, grid_.VoxelCount(), stream_.Get());
     return image;
   }
@@ -546,6 +563,7 @@ namespace disc
     field.geometry = grid_;
     for (int c = 0; c < 3; c++)
     {
+      field.axis[c] = HostImage();
       cuda::DownloadStaged(field.axis[c], Field(c), grid_.VoxelCount(), stream_.Get());
     }
     return field;

@@ -6,6 +6,7 @@
 #include "../IBackend.h"
 #include "CudaGraph.h"
 #include "DeviceBuffer.h"
+#include "HostImageStock.h"
 #include "Launchers.cuh"
 #include "PinnedBuffer.h"
 
@@ -34,6 +35,7 @@ namespace disc
     IterationStats ReadStats() override;
     std::vector<IterationStats> RunIterations(const IterationSettings& settings, int count,
                                               const std::vector<double>& recentL) override;
+    void ExpectDownloads(const DownloadSet& downloads) override;
     DisplacementField DownloadField() override;
     Image DownloadWarped() override;
     Image DownloadCorrected() override;
@@ -65,7 +67,8 @@ namespace disc
     float* Field(int component) const;       // the current field
     float* OtherField(int component) const;  // the slot set the next step writes
     cuda::FieldPair CurrentToOther() const;  // for a step that reads one set, writes the other
-    Image DownloadImage(const float* device) const;
+    std::vector<float> HostImage();  // prepared by hostImages_ at full resolution, else empty
+    Image DownloadImage(const float* device);
 
     LogSink log_;
     CudaStream stream_;
@@ -130,5 +133,8 @@ namespace disc
     double gaussianSigma_ = -1;
 
     double validCount_ = 0;  // valid voxels of the current level
+
+    DownloadSet downloads_;
+    HostImageStock hostImages_;
   };
 }

@@ -45,8 +45,12 @@ namespace disc
         void Download(std::vector<float>& into, const unsigned char* device, size_t bytes,
                       cudaStream_t stream)
         {
-          into.clear();
-          into.reserve(bytes / sizeof(float));
+          const bool inPlace = into.size() * sizeof(float) == bytes;
+          if (!inPlace)
+          {
+            into.clear();
+            into.reserve(bytes / sizeof(float));
+          }
           const size_t chunks = (bytes + kChunkBytes - 1) / kChunkBytes;
           for (size_t c = 0; c < chunks + 2; c++)
           {
@@ -54,8 +58,19 @@ namespace disc
             {
               const size_t previous = c - 2;
               Wait(previous % 2);
-              const float* chunk = reinterpret_cast<const float*>(chunks_[previous % 2].Get());
-              into.insert(into.end(), chunk, chunk + Length(previous, bytes) / sizeof(float));
+              const unsigned char* chunk = chunks_[previous % 2].Get();
+              const size_t length = Length(previous, bytes);
+              if (inPlace)
+              {
+                std::memcpy(reinterpret_cast<unsigned char*>(into.data()) +
+                              previous * kChunkBytes,
+                            chunk, length);
+              }
+              else
+              {
+                const float* values = reinterpret_cast<const float*>(chunk);
+                into.insert(into.end(), values, values + length / sizeof(float));
+              }
             }
             if (c < chunks)
             {

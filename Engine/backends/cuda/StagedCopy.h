@@ -11,9 +11,10 @@ namespace disc
 {
   namespace cuda
   {
-    // Replaces `into` with `count` floats from `device`, appended chunk by chunk into memory
-    // reserved for them (so the host writes each page once: no zero fill before the copy).
-    // Returns when `into` holds the data; work queued on `stream` before it comes first.
+    // Replaces the contents of `into` with `count` floats from `device`: in place when it holds
+    // `count` already, else appended chunk by chunk into memory reserved for them (so the host
+    // writes each page once: no zero fill before the copy). Returns when `into` holds the
+    // data; work queued on `stream` before it comes first.
     void DownloadStaged(std::vector<float>& into, const float* device, size_t count,
                         cudaStream_t stream);
     // Returns when `host` may be changed or freed.
