@@ -292,8 +292,9 @@ namespace disc
         return p % 2 == 0 ? g.scratch.known[0] : g.scratch.known[1];
       }
 
-      // Grid-stride over `count` items rounded up to whole warps, so that every lane of a warp
-      // runs the same iterations (the warp-collective helpers above need all of them).
+      // The grid-stride loops below run over their items rounded up to whole warps, so that
+      // every lane of a warp runs the same iterations (the warp-collective helpers above need
+      // all of them).
       __device__ inline size_t GridThread()
       {
         return static_cast<size_t>(blockIdx.x) * blockDim.x + threadIdx.x;
