@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <future>
 #include <new>
+#include <system_error>
 #include <vector>
 
 namespace disc
@@ -27,14 +28,21 @@ namespace disc
     {
       Discard();
       voxels_ = voxels;
-      pending_ = std::async(std::launch::async, [voxels, count]() {
-        std::vector<std::vector<float>> images;
-        for (int i = 0; i < count; i++)
-        {
-          images.emplace_back(voxels);
-        }
-        return images;
-      });
+      try
+      {
+        pending_ = std::async(std::launch::async, [voxels, count]() {
+          std::vector<std::vector<float>> images;
+          for (int i = 0; i < count; i++)
+          {
+            images.emplace_back(voxels);
+          }
+          return images;
+        });
+      }
+      catch (const std::system_error&)
+      {
+        // No thread to be had: the downloads allocate their own memory, as without a stock.
+      }
     }
 
     // One of them, waiting for the thread if it is still at work; empty when none of `voxels`
