@@ -82,10 +82,49 @@ namespace disc
       // The default 3x3x3 patch: a block of 32 x 8 columns marches along z through kMarchZ
       // voxels. Each plane of W, S and valid (with a one-voxel rim) is read into shared memory
       // once and its 3x3 sums are kept for three planes in registers, so each input is read
-      // about 1.7 times instead of 27 times.
+      // about 1.7 times instead of 27 times. The next plane's loads are issued before the
+      // current plane is summed, so that their latency overlaps the sums.
       constexpr int kMarchX = 32;
       constexpr int kMarchY = 8;
       constexpr int kMarchZ = 8;
+
+      // A plane of W, S and valid with a one-voxel rim: (kMarchX + 2) x (kMarchY + 2) entries,
+      // at most two per thread of the block.
+      constexpr int kMarchEntries = (kMarchX + 2) * (kMarchY + 2);
+      static_assert(kMarchEntries <= 2 * kMarchX * kMarchY, "two plane entries per thread");
+
+      struct PlaneEntries
+      {
+        float w[2] = {0, 0};
+        float s[2] = {0, 0};
+        bool use[2] = {false, false};
+      };
+
+      // Entries thread + q kMarchX kMarchY (q = 0, 1) of plane z of the block's tile; outside
+      // the volume W = S = 0, not valid.
+      __device__ inline PlaneEntries LoadPlane(const float* __restrict__ fixed,
+                                               const float* __restrict__ warped,
+                                               const uint8_t* __restrict__ valid,
+                                               const Extent& e, int thread, int z)
+      {
+        PlaneEntries p;
+#pragma unroll
+        for (int q = 0; q < 2; q++)
+        {
+          const int t = thread + q * kMarchX * kMarchY;
+          const int lx = t % (kMarchX + 2), ly = t / (kMarchX + 2);
+          const int x = blockIdx.x * kMarchX + lx - 1, y = blockIdx.y * kMarchY + ly - 1;
+          if (t < kMarchEntries && x >= 0 && x < e.nx && y >= 0 && y < e.ny && z >= 0 &&
+              z < e.nz)
+          {
+            const size_t v = (static_cast<size_t>(z) * e.ny + y) * e.nx + x;
+            p.use[q] = valid[v] != 0;
+            p.w[q] = warped[v];
+            p.s[q] = fixed[v];
+          }
+        }
+        return p;
+      }
 
       __global__ void __launch_bounds__(kMarchX* kMarchY)
         CoefficientsMarchKernel(const float* __restrict__ fixed,
@@ -108,26 +147,26 @@ namespace disc
         float previousW = 0, previousS = 0;
         bool previousValid = false;
         unsigned masked = 0;
+        const int thread = ty * kMarchX + tx;
+        PlaneEntries next = LoadPlane(fixed, warped, valid, e, thread, z0 - 1);
         for (int z = z0 - 1; z <= z1; z++)
         {
           __syncthreads();  // the previous plane's readers are done
-          for (int t = ty * kMarchX + tx; t < (kMarchX + 2) * (kMarchY + 2);
-               t += kMarchX * kMarchY)
+#pragma unroll
+          for (int q = 0; q < 2; q++)
           {
-            const int lx = t % (kMarchX + 2), ly = t / (kMarchX + 2);
-            const int x = blockIdx.x * kMarchX + lx - 1, y = blockIdx.y * kMarchY + ly - 1;
-            float w = 0, s = 0;
-            bool use = false;
-            if (x >= 0 && x < e.nx && y >= 0 && y < e.ny && z >= 0 && z < e.nz)
+            const int t = thread + q * kMarchX * kMarchY;
+            if (t < kMarchEntries)
             {
-              const size_t v = (static_cast<size_t>(z) * e.ny + y) * e.nx + x;
-              use = valid[v] != 0;
-              w = warped[v];
-              s = fixed[v];
+              const int lx = t % (kMarchX + 2), ly = t / (kMarchX + 2);
+              tileW[ly][lx] = next.w[q];
+              tileS[ly][lx] = next.s[q];
+              tileValid[ly][lx] = next.use[q];
             }
-            tileW[ly][lx] = w;
-            tileS[ly][lx] = s;
-            tileValid[ly][lx] = use;
+          }
+          if (z < z1)
+          {
+            next = LoadPlane(fixed, warped, valid, e, thread, z + 1);  // in flight meanwhile
           }
           __syncthreads();
           plane[0] = plane[1];
