@@ -12,6 +12,7 @@
 #include "Pyramid.h"
 #include "backends/cuda/CudaBackend.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -116,6 +117,14 @@ namespace
     return o;
   }
 
+  // The engine's time before the first level and after the last one, over all of it (NaN for
+  // a run the engine did not time, such as ITK's).
+  double OutsideLevelsShare(const RunSummary& run)
+  {
+    const double outside = run.beforeLevelsSeconds + run.afterLevelsSeconds;
+    return outside > 0 ? outside / run.engineSeconds : NAN;
+  }
+
   void PrintRun(const char* name, const RunSummary& run, double published)
   {
     std::printf("  %-22s %8.3f s", name, run.wallSeconds);
@@ -124,12 +133,11 @@ namespace
       std::printf("  (%7.1fx the published %.0f s)", published / run.wallSeconds, published);
     }
     std::printf("  field error vs truth %.3f mm\n", run.meanTruthErrorMm);
-    const double outside = run.beforeLevelsSeconds + run.afterLevelsSeconds;
     std::printf("      before the levels (upload, mean match, median(a)): %.1f ms; after them "
                 "(final warp, downloads): %.1f ms; outside the levels: %.1f%% of the engine's "
-                "time\n",
+                "time (target at 512: <= 10%%)\n",
                 1e3 * run.beforeLevelsSeconds, 1e3 * run.afterLevelsSeconds,
-                100 * outside / run.engineSeconds);
+                100 * OutsideLevelsShare(run));
     for (const LevelSummary& level : run.levels)
     {
       std::printf("      level %d (%s): %3d iterations, %8.3f ms/iteration\n", level.level,
@@ -146,8 +154,7 @@ namespace
     json.Number("engineSeconds", run.engineSeconds);
     json.Number("beforeLevelsSeconds", run.beforeLevelsSeconds);
     json.Number("afterLevelsSeconds", run.afterLevelsSeconds);
-    json.Number("outsideLevelsShare",
-                (run.beforeLevelsSeconds + run.afterLevelsSeconds) / run.engineSeconds);
+    json.Number("outsideLevelsShare", OutsideLevelsShare(run));
     json.Number("publishedSeconds", published);
     json.Number("speedupVsPublished", published > 0 ? published / run.wallSeconds : NAN);
     json.Number("meanTruthErrorMm", run.meanTruthErrorMm);
