@@ -323,7 +323,7 @@ namespace disc
     cuda::LaunchWarp(moving_, field, extent_, inverse, warped_.Get(), halt_.Get(), s);
   }
 
-  cuda::FillScratch CudaBackend::FillScratch() const
+  cuda::FillScratch CudaBackend::FillBuffers() const
   {
     const size_t words = cuda::FillMaskWords(full_);
     uint32_t* masks = fillMasks_.Get();
@@ -348,7 +348,7 @@ namespace disc
                              settings.hu0, settings.aMin, settings.aMax, a_.Get(), b_.Get(),
                              fillState_.Get(), fill_.Get(), halt_.Get(), s);
     cuda::LaunchFill(fillLaunch_, fixed_, extent_, 1.0f / (settings.fillH * settings.fillH),
-                     a_.Get(), b_.Get(), fillState_.Get(), fill_.Get(), FillScratch(),
+                     a_.Get(), b_.Get(), fillState_.Get(), fill_.Get(), FillBuffers(),
                      halt_.Get(), s);
     cuda::LaunchApplyCorrection(fixed_, a_.Get(), b_.Get(), valid_, extent_.Count(),
                                 corrected_.Get(), sums_.Get() + cuda::Sum_A, halt_.Get(), s);

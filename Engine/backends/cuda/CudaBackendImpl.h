@@ -62,7 +62,7 @@ namespace disc
 
     void PrepareGaussian(double sigmaVoxels);
     void PrepareFill(const std::array<int, 3>& fillRadius);
-    cuda::FillScratch FillScratch() const;
+    cuda::FillScratch FillBuffers() const;
     void EnqueueIteration(const IterationSettings& settings);
     float* Field(int component) const;       // the current field
     float* OtherField(int component) const;  // the slot set the next step writes
