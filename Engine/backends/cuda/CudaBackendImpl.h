@@ -101,8 +101,10 @@ namespace disc
     DeviceBuffer<float> a_;
     DeviceBuffer<float> b_;
     DeviceBuffer<uint16_t> fillState_;
-    DeviceBuffer<uint32_t> fillMasks_;     // cuda::FillScratch's three bit masks
-    DeviceBuffer<uint32_t> fillFrontier_;  // and its list
+    // cuda::FillScratch: its three bit masks, and its list (32-bit voxel indices suffice:
+    // 2^32 voxels would need over 200 GB here).
+    DeviceBuffer<uint32_t> fillMasks_;
+    DeviceBuffer<uint32_t> fillFrontier_;
     // Two sets of three slots for the field components: the demons update writes the other
     // set and each smoothing axis alternates, so an iteration ends in the set it began in.
     std::array<DeviceBuffer<float>, 6> fieldSlots_;
