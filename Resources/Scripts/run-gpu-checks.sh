@@ -8,8 +8,10 @@
 #   run-gpu-checks.sh [OUT] [disc-bench arguments...]
 #
 # SKIP_BASELINE=1 / SKIP_SANITIZER=1 leave those parts out.
-# OUT (default: $OUT, else ./gpu-checks) receives device.txt, tests.log/.json, bench.log/.json,
-# baseline-bench.log/.json, memcheck.log, racecheck.log and summary.txt. The baseline is
+# OUT (default: $OUT, else ./gpu-checks) receives seven files (the device tool returns at most
+# eight): summary.txt (the device, the steps' times and results, the figures issue #15 asks
+# for), tests.log, bench.log/.json, baseline-bench.log/.json and sanitizer.log; the build logs
+# stay beside the build folders (their errors go into summary.txt). The baseline is
 # $BASELINE_SRC, else ./gpu-baseline under the repository root, else the commit $BASELINE
 # (default 92cddcb) when git history is at hand; make one with
 #   git archive 92cddcb --prefix=gpu-baseline/ | tar -x
@@ -22,6 +24,10 @@ build="${BUILD_DIR:-/tmp/disc-gpu-build}"
 baseline_build="${BASELINE_BUILD_DIR:-/tmp/disc-gpu-baseline-build}"
 jobs="$(nproc)"
 mkdir -p "$out"
+cuda_args=()
+if ! command -v nvcc > /dev/null 2>&1 && [ -x /usr/local/cuda/bin/nvcc ]; then
+  cuda_args+=(-DCMAKE_CUDA_COMPILER=/usr/local/cuda/bin/nvcc)
+fi
 start=$SECONDS
 stamp() { echo "[$((SECONDS - start)) s] $*" | tee -a "$out/summary.txt"; }
 
@@ -29,12 +35,12 @@ configure_and_build() {  # source build log targets...
   local src="$1" dir="$2" log="$3"
   shift 3
   cmake -S "$src" -B "$dir" -DCMAKE_BUILD_TYPE=Release -DDISC_WITH_ITK=OFF \
-    -DDISC_WITH_PLUGIN=OFF > "$log" 2>&1 &&
+    -DDISC_WITH_PLUGIN=OFF ${cuda_args[@]+"${cuda_args[@]}"} > "$log" 2>&1 &&
     cmake --build "$dir" --target "$@" -j "$jobs" >> "$log" 2>&1
 }
 
-nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv | tee "$out/device.txt"
-: > "$out/summary.txt"
+nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv > "$out/summary.txt" 2>&1
+cat "$out/summary.txt"
 
 # The baseline builds alongside this tree (the builds are done before anything is timed).
 baseline_src="${BASELINE_SRC:-$root/gpu-baseline}"
@@ -46,20 +52,21 @@ fi
 baseline_pid=""
 if [ "${SKIP_BASELINE:-0}" = 0 ] && [ -d "$baseline_src" ]; then
   stamp "building the baseline $baseline_src (in the background)"
-  configure_and_build "$baseline_src" "$baseline_build" "$out/baseline-build.log" disc-bench &
+  configure_and_build "$baseline_src" "$baseline_build" /tmp/disc-gpu-baseline-build.log disc-bench &
   baseline_pid=$!
 else
   echo "no baseline (SKIP_BASELINE=1, or no BASELINE_SRC / ./gpu-baseline)" | tee -a "$out/summary.txt"
 fi
 
 stamp "building $root"
-if ! configure_and_build "$root" "$build" "$out/build.log" disc-cuda-tests disc-bench; then
-  grep -B2 -A5 -E "error|Error" "$out/build.log" | head -60
+if ! configure_and_build "$root" "$build" /tmp/disc-gpu-build.log disc-cuda-tests disc-bench; then
+  { echo "build failed:"; grep -B2 -A5 -E "error|Error" /tmp/disc-gpu-build.log | head -60; } |
+    tee -a "$out/summary.txt"
   exit 1
 fi
 
 stamp "disc-cuda-tests"
-timeout 200 "$build/UnitTests/Cuda/disc-cuda-tests" --gtest_output="json:$out/tests.json" 2>&1 |
+timeout 200 "$build/UnitTests/Cuda/disc-cuda-tests" 2>&1 |
   tee "$out/tests.log" | grep -vE "^\[ +(RUN|OK) "
 tests=${PIPESTATUS[0]}
 grep -E "^\[  (PASSED|FAILED) " "$out/tests.log" | tee -a "$out/summary.txt"
@@ -69,7 +76,8 @@ if [ -n "$baseline_pid" ]; then
   if wait "$baseline_pid"; then
     baseline_built=1
   else
-    echo "baseline build failed (see baseline-build.log)" | tee -a "$out/summary.txt"
+    { echo "baseline build failed:"; tail -30 /tmp/disc-gpu-baseline-build.log; } |
+      tee -a "$out/summary.txt"
   fi
 fi
 
@@ -90,13 +98,16 @@ if [ "${SKIP_SANITIZER:-0}" = 0 ] && [ -n "$sanitizer" ]; then
   short="$short:CpuVsCuda.FillOverManyPassesAndUnreachableVoxelsAgrees"
   short="$short:CpuVsCuda.AStopInsideABatchKeepsTheLastFieldWithoutSmoothing"
   short="$short:CpuVsCuda.GraphsChangeNothing"
+  : > "$out/sanitizer.log"
   for tool in memcheck racecheck; do
     stamp "compute-sanitizer --tool $tool"
+    echo "===== compute-sanitizer --tool $tool" >> "$out/sanitizer.log"
     timeout 90 "$sanitizer" --tool "$tool" --error-exitcode 3 \
-      "$build/UnitTests/Cuda/disc-cuda-tests" --gtest_filter="$short" > "$out/$tool.log" 2>&1
+      "$build/UnitTests/Cuda/disc-cuda-tests" --gtest_filter="$short" > /tmp/disc-gpu-$tool.log 2>&1
     echo "$tool exit status $? (0 clean, 3 errors found, 124 timed out)" | tee -a "$out/summary.txt"
-    grep -E "ERROR SUMMARY|RACECHECK SUMMARY|Hazard|Error:|^\[  (PASSED|FAILED) " "$out/$tool.log" |
+    grep -E "ERROR SUMMARY|RACECHECK SUMMARY|Hazard|Error:|^\[  (PASSED|FAILED) " /tmp/disc-gpu-$tool.log |
       sort | uniq -c | head -10 | tee -a "$out/summary.txt"
+    head -c 4000000 /tmp/disc-gpu-$tool.log >> "$out/sanitizer.log"
   done
 else
   echo "compute-sanitizer skipped (SKIP_SANITIZER=1 or not on this machine)" | tee -a "$out/summary.txt"
