@@ -416,7 +416,9 @@ namespace disc
                   << ", unfilled " << sc.unfilledCount << "\n";
         EXPECT_GE(sc.fillPasses, 3);
         EXPECT_GE(sc.unfilledCount, static_cast<double>(c.island.size()));
-        EXPECT_EQ(sc.fillPasses, sg.fillPasses);
+        // A voxel whose a sits on a bound of the mask may flip and lengthen a chain of passes
+        // by one; the island's voxels cannot flip (500 HU off the CT, walled off).
+        EXPECT_NEAR(sc.fillPasses, sg.fillPasses, 1);
         EXPECT_EQ(sc.unfilledCount, sg.unfilledCount);
         EXPECT_NEAR(sc.maskedCount, sg.maskedCount, 2e-3 * sc.validCount);
         const Image aCpu = cpu_->DownloadA(), aCuda = cuda_->DownloadA();
