@@ -21,7 +21,8 @@ namespace disc
       {
       public:
         Staging() :
-          chunks_{PinnedBuffer<unsigned char>(kChunkBytes), PinnedBuffer<unsigned char>(kChunkBytes)}
+          chunks_{PinnedBuffer<unsigned char>(kChunkBytes),
+                  PinnedBuffer<unsigned char>(kChunkBytes)}
         {
           for (auto& event : done_)
           {
