@@ -6,6 +6,7 @@ endif()
 add_executable(disc-cuda-tests
   CpuVsCudaTests.cpp
   CudaTestPair.cpp
+  FillBitsTests.cpp
 )
 target_link_libraries(disc-cuda-tests PRIVATE disc_core GTest::gtest_main)
 target_compile_options(disc-cuda-tests PRIVATE -Wall -Wextra)

@@ -2,6 +2,7 @@
 // then every Jacobi pass of the intensity-weighted fill in one cooperative launch (the passes
 // separated by grid-wide barriers, so the host neither waits for nor counts them), each pass
 // weighing only the voxels it fills, then S' = a S + b.
+#include "FillBits.h"
 #include "KernelCommon.cuh"
 #include "PatchMoments.cuh"
 
@@ -264,36 +265,8 @@ namespace disc
         return FillPassCount{__ldcg(&c.unknown), __ldcg(&c.filled)};
       }
 
-      // The masks are written inside the kernel: plain loads (never the read-only path), which
-      // the grid barriers order after the writes of the phases before.
-      __device__ inline uint32_t WordAt(const uint32_t* row, int w, int rowWords)
-      {
-        return w >= 0 && w < rowWords ? row[w] : 0u;
-      }
-
-      // Bit t of the result: some bit of `row` is set at an x in [32 w + t - rx, 32 w + t + rx]
-      // (rx <= 32, so the words w - 1 .. w + 1 hold them; bits past the row's ends are 0).
-      __device__ inline uint32_t DilateAlongX(const uint32_t* row, int w, int rowWords, int rx)
-      {
-        const uint32_t current = row[w];
-        const uint64_t low = (static_cast<uint64_t>(current) << 32) | WordAt(row, w - 1, rowWords);
-        const uint64_t high =
-          (static_cast<uint64_t>(WordAt(row, w + 1, rowWords)) << 32) | current;
-        uint32_t reach = current;
-        for (int s = 1; s <= rx; s++)
-        {
-          reach |= static_cast<uint32_t>(low >> (32 - s)) | static_cast<uint32_t>(high >> s);
-        }
-        return reach;
-      }
-
-      // The bits of word w for x in [x0, x1].
-      __device__ inline uint32_t RangeBits(int w, int x0, int x1)
-      {
-        const int low = max(x0 - 32 * w, 0), high = min(x1 - 32 * w, 31);
-        const int width = high - low + 1;
-        return (width >= 32 ? kAllLanes : (1u << width) - 1u) << low;
-      }
+      // The masks are written inside the kernel: plain loads (never the read-only path) in
+      // FillBits.h, which the grid barriers order after the writes of the phases before.
 
       // Appends the voxels of `bits` (word `word` of the masks) to `list` at *cursor, in
       // ascending order within the warp; every lane must call it.
