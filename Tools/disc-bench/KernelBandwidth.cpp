@@ -82,6 +82,10 @@ namespace disc
       DeviceBuffer<float> fixed(n), moving(n), warped(n), corrected(n), a(n), b(n), spare(n);
       DeviceBuffer<uint8_t> valid(n);
       DeviceBuffer<uint16_t> state(n);
+      const size_t maskWords = cuda::FillMaskWords(e);
+      DeviceBuffer<uint32_t> fillMasks(3 * maskWords), frontier(n);
+      const cuda::FillScratch scratch{{fillMasks.Get(), fillMasks.Get() + maskWords},
+                                      fillMasks.Get() + 2 * maskWords, frontier.Get()};
       std::array<DeviceBuffer<float>, 3> field, other;
       DeviceBuffer<double> sums(4);
       DeviceBuffer<cuda::FillProgress> progress(1);
@@ -124,7 +128,7 @@ namespace disc
       };
       auto fill = [&]() {
         cuda::LaunchFill(fillLaunch, fixed.Get(), e, 1e-4f, a.Get(), b.Get(), state.Get(),
-                         progress.Get(), nullptr, s);
+                         progress.Get(), scratch, nullptr, s);
       };
 
       // Read 4 B and write 4 B per voxel: the practical ceiling.
@@ -138,14 +142,16 @@ namespace disc
       }));
       // W, S (8) and valid (1) read; a, b (8) and the fill state (2) written.
       add("coefficients+mask", 19, timer.Median(s, repetitions, coefficients));
-      // Per pass: the fill state (2) read; masked voxels' neighbourhoods come on top.
+      // The fill state (2) read once; per pass the known and unknown bit masks read and
+      // written (4 x 1/8); masked voxels' neighbourhoods come on top.
       const double fillMs = timer.Median(s, repetitions, fill, coefficients);
+      report.fillMs = fillMs;
       cuda::FillProgress counts{};
       progress.Download(&counts, 1, s);
       stream.Synchronize("fill counters");
       report.fillPasses = counts.passes;
       report.maskedFraction = static_cast<double>(counts.masked) / static_cast<double>(n);
-      add("fill (all passes)", 2.0 * std::max(1, report.fillPasses), fillMs);
+      add("fill (all passes)", 2.0 + 0.5 * report.fillPasses, fillMs);
       // S, a, b (12) and valid (1) read; S' (4) written.
       add("apply a S + b", 17, timer.Median(s, repetitions, [&]() {
         cuda::LaunchApplyCorrection(fixed.Get(), a.Get(), b.Get(), valid.Get(), n,
