@@ -171,20 +171,31 @@ namespace disc
 
   void DeformableRegistration::CollectOutputs(const RegistrationInputs& inputs, RegistrationResult& result) const
   {
-    // The deformed CT of the final field; a and b of the last iteration.
-    backend_.WarpMoving();
+    // The field always; the deformed CT of the final field, the corrected CBCT and a and b of
+    // the last iteration where the caller wants them (each is a volume to bring to the host).
+    const DownloadSet& wanted = inputs.outputs;
     result.field = backend_.DownloadField();
-    result.deformedMoving = backend_.DownloadWarped();
-    result.correctedFixed = backend_.DownloadCorrected();
-    for (size_t v = 0; v < result.correctedFixed.voxels.size(); v++)
+    if (wanted.warped)
     {
-      if (!inputs.valid->voxels[v])
+      backend_.WarpMoving();
+      result.deformedMoving = backend_.DownloadWarped();
+    }
+    if (wanted.corrected)
+    {
+      result.correctedFixed = backend_.DownloadCorrected();
+      for (size_t v = 0; v < result.correctedFixed.voxels.size(); v++)
       {
-        result.correctedFixed.voxels[v] = inputs.fixed->voxels[v];
+        if (!inputs.valid->voxels[v])
+        {
+          result.correctedFixed.voxels[v] = inputs.fixed->voxels[v];
+        }
       }
     }
-    result.a = backend_.DownloadA();
-    result.b = backend_.DownloadB();
+    if (wanted.maps)
+    {
+      result.a = backend_.DownloadA();
+      result.b = backend_.DownloadB();
+    }
   }
 
   RegistrationResult DeformableRegistration::Run(const RegistrationInputs& inputs, const RunContext& context)
@@ -196,6 +207,7 @@ namespace disc
     RegistrationResult result;
     result.backend = backend_.Name();
     backend_.SetInputs(*inputs.fixed, *inputs.moving, *inputs.valid);
+    backend_.ExpectDownloads(inputs.outputs);
     result.deltaHU = params_.globalShift ? GlobalMeanShift(backend_) : 0.0;
     if (result.deltaHU != 0)
     {

@@ -31,14 +31,15 @@ namespace disc
     const Image* fixed = nullptr;   // CBCT, the static image; its grid is the output grid
     const Image* moving = nullptr;  // CT already resampled onto the CBCT grid
     const Mask* valid = nullptr;    // where both have data (CBCT field of view and CT coverage)
+    DownloadSet outputs;            // the results wanted; the others stay empty
   };
 
   struct RegistrationResult
   {
     DisplacementField field;  // on the CBCT grid, pull convention, into the moving image
-    Image deformedMoving;     // the CT deformed onto the CBCT
-    Image correctedFixed;     // DISC: a Is + b (HU) where valid, the input CBCT elsewhere
-    Image a;                  // DISC: last iteration's maps (1 and 0 outside valid / demons)
+    Image deformedMoving;     // the CT deformed onto the CBCT (outputs.warped)
+    Image correctedFixed;     // DISC: a Is + b (HU) where valid, the input CBCT elsewhere (outputs.corrected)
+    Image a;                  // DISC: last iteration's maps (1 and 0 outside valid / demons) (outputs.maps)
     Image b;
     double deltaHU = 0;       // global shift added to the CBCT
     double hu0 = NAN;         // thresholds used (DISC)

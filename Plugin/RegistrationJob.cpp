@@ -340,6 +340,8 @@ namespace disc
     registration.cbct = &input.cbct.image;
     registration.ctStructures = input.structureSet ? &input.structureSet->structures : nullptr;
     registration.params = request_.parameters;
+    registration.outputs.warped = false;  // the outputs are the field and the corrected CBCT
+    registration.outputs.maps = false;
     const CaseResult result = RegisterCase(registration, context);
     for (const auto& [stage, s] : result.seconds.entries)
     {

@@ -75,6 +75,10 @@ namespace disc
       }
       full.field = std::move(field);
       auto expand = [&](Image& part, Image whole) {
+        if (part.voxels.empty())
+        {
+          return;  // not asked for
+        }
         Paste(part, box, whole);
         part = std::move(whole);
       };
@@ -133,9 +137,9 @@ namespace disc
     // The deformable stage runs on the bounding box of the valid voxels only (a CBCT's field of
     // view may fill a small part of its grid); outside it there is no force and no correction.
     RegistrationResult RegisterDeformably(const Image& cbct, const Image& moving, const Mask& valid,
-                                          const RegistrationParams& params, const RunContext& context)
+                                          const CaseInput& input, const RunContext& context)
     {
-      auto backend = CreateBackend(params.device, context.GetLogSink());
+      auto backend = CreateBackend(input.params.device, context.GetLogSink());
       const IndexBox box = Grown(BoundingBox(valid), kDeformableMargin, cbct.geometry);
       const Image boxFixed = Crop(cbct, box);
       const Image boxMoving = Crop(moving, box);
@@ -144,7 +148,8 @@ namespace disc
       inputs.fixed = &boxFixed;
       inputs.moving = &boxMoving;
       inputs.valid = &boxValid;
-      return ToFullGrid(RegisterWithCpuFallback(params, *backend, inputs, context), box, cbct, moving);
+      inputs.outputs = input.outputs;
+      return ToFullGrid(RegisterWithCpuFallback(input.params, *backend, inputs, context), box, cbct, moving);
     }
 
     std::vector<Structure> Propagate(const std::vector<Structure>& structures, const Geometry& ctGrid,
@@ -196,7 +201,7 @@ namespace disc
 
     context.Report(Stage::Deformable, 0, input.params.levels - 1, 0);
     step = Clock::now();
-    result.registration = RegisterDeformably(cbct, moving, result.valid, input.params, context);
+    result.registration = RegisterDeformably(cbct, moving, result.valid, input, context);
     const float outside = *std::min_element(ct.voxels.begin(), ct.voxels.end());
     result.deformedCt = ResampleThroughField(ct, result.CompositeField(), outside);
     result.seconds.Add(Stage::Deformable, SecondsSince(step));

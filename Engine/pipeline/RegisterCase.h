@@ -29,6 +29,9 @@ namespace disc
     const Image* cbct = nullptr;
     const std::vector<Structure>* ctStructures = nullptr;  // none: nothing to propagate
     RegistrationParams params;
+    // Which of the registration's images the caller uses (the field is always there; the
+    // deformed CT is resampled from the original CT and needs none of them).
+    DownloadSet outputs;
   };
 
   struct CaseResult

@@ -111,6 +111,8 @@ namespace disc
       input.ct = &ct;
       input.cbct = &cbct;
       input.params = line.params;
+      input.outputs.warped = false;  // deformed-ct is resampled from the original CT
+      input.outputs.maps = line.writeAb;
       const CaseResult result = RegisterCase(input, RunContext(log, progress, nullptr));
       seconds["rigid"] = result.seconds.Of(Stage::Rigid);
       seconds["resample"] = result.seconds.Of(Stage::Resample);

@@ -97,6 +97,8 @@ namespace disc
       input.ct = &c.ct;
       input.cbct = &c.cbct;
       input.params = params;
+      input.outputs.warped = false;
+      input.outputs.maps = false;
       CaseResult r = RegisterCase(input, context);
       outcome.runs.push_back(SummariseRun(name, r));
       MethodResult m;

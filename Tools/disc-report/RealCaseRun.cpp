@@ -144,6 +144,8 @@ namespace disc
       input.cbct = &cbct;
       input.ctStructures = &ctStructures.structures;
       input.params = params;
+      input.outputs.warped = false;
+      input.outputs.maps = false;
       results.push_back(RegisterCase(input, RunContext()));
       const CaseResult& r = results.back();
       outcome.runs.push_back(SummariseRun(name, r));

@@ -224,3 +224,27 @@ TEST(Registration, NoiseBelowTheDifferenceThresholdDoesNotMoveTheField)
   const RegistrationResult drifted = Register(pair, Mode::Disc, raw);
   EXPECT_GT(MeanFieldError(drifted.field, pair.truth, pair.valid), 0.3);
 }
+
+TEST(Registration, DownloadsOnlyTheResultsAskedFor)
+{
+  const SyntheticPair& pair = IdenticalIntensities();
+  RegistrationParams params;
+  params.maxIterationsPerLevel = 5;
+  auto backend = CreateCpuBackend(2);
+  const RegistrationResult all =
+    DeformableRegistration(params, *backend).Run({&pair.cbct, &pair.ct, &pair.valid}, RunContext());
+  RegistrationInputs fieldOnly{&pair.cbct, &pair.ct, &pair.valid};
+  fieldOnly.outputs.warped = false;
+  fieldOnly.outputs.corrected = false;
+  fieldOnly.outputs.maps = false;
+  const RegistrationResult some = DeformableRegistration(params, *backend).Run(fieldOnly, RunContext());
+  EXPECT_TRUE(some.deformedMoving.voxels.empty());
+  EXPECT_TRUE(some.correctedFixed.voxels.empty());
+  EXPECT_TRUE(some.a.voxels.empty());
+  EXPECT_TRUE(some.b.voxels.empty());
+  ASSERT_FALSE(all.deformedMoving.voxels.empty());
+  for (int a = 0; a < 3; a++)
+  {
+    EXPECT_EQ(all.field.axis[a], some.field.axis[a]);  // what is downloaded does not change the run
+  }
+}
