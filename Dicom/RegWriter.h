@@ -21,7 +21,7 @@
 #include "DicomTypes.h"
 #include "RegGrid.h"
 #include "Volume.h"
-#include "itk/RigidTransform.h"
+#include "RigidTransform.h"
 
 #include <string>
 

@@ -6,7 +6,7 @@
 // UNAPPROVED and names the set it came from (Predecessor Structure Set Sequence).
 #include "DicomTypes.h"
 #include "Volume.h"
-#include "contours/Structure.h"
+#include "Structure.h"
 
 #include <string>
 #include <vector>

@@ -4,18 +4,21 @@
 // pause (through Stop) between steps, and Stop raises the engine's cancel flag, which the
 // rigid and deformable stages check every iteration.
 //
-// Progress: downloading the series, then the task (rigid stage, each demons level), then the
-// upload. Content while running: CT, CBCT, Parameters, Stage; on success the job's results
-// (see ResultContent), with "Forward" when "ForwardTo" is set (ResultForwarder.h); on failure
-// "Error" (the reason) and "ErrorKind".
+// The data path, top to bottom in Execute: download the series -> ReadDicomCase ->
+// RegisterCase -> WriteDicomCase -> UploadResults (-> forward to "ForwardTo", ResultForwarder.h).
+// Progress follows the stages (RunContext); content while running: CT, CBCT, Parameters, Stage;
+// on success the results, the metrics, the seconds of each stage ("Stages") and "Forward" when
+// "ForwardTo" is set; on failure "Error" (the reason) and "ErrorKind".
 #include "AutomationEvents.h"
 #include "Configuration.h"
+#include "JobOutcome.h"
 #include "OrthancJob.h"
 #include "RegistrationRequest.h"
 #include "ResultRegistry.h"
 
 #include <atomic>
 #include <condition_variable>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -25,9 +28,10 @@ namespace disc
   {
   public:
     // `config` gives the outputs' descriptions, the REG grid and the peer to forward to; a
-    // failed automatic job is recorded in `events`.
+    // failed automatic job is recorded in `events`; `outcome` receives the job's end (success
+    // or failure) for a synchronous request.
     RegistrationJob(RegistrationRequest request, const Configuration& config, ResultRegistry& registry,
-                    AutomationEvents& events, bool automatic);
+                    AutomationEvents& events, bool automatic, std::shared_ptr<JobOutcome> outcome);
     ~RegistrationJob() override;
 
     // How many registrations run at once; more jobs wait (cancellable) for a slot.
@@ -51,19 +55,19 @@ namespace disc
     };
 
     void Work();
-    void Execute();
+    Json::Value Execute();
     void Finish(State state);
     void Report(double fraction, const std::string& stage);
     void JoinWorker();
     Json::Value BaseContent() const;
 
     const RegistrationRequest request_;
-    const OutputDescriptions descriptions_;
-    const double regGridSpacingMm_;
+    const OutputOptions outputs_;
     const std::string forwardTo_;
     ResultRegistry& registry_;
     AutomationEvents& events_;
     const bool automatic_;
+    const std::shared_ptr<JobOutcome> outcome_;
 
     std::thread worker_;
     std::atomic<bool> cancel_{false};
