@@ -11,6 +11,7 @@ add_library(disc_core STATIC
   Pyramid.cpp
   GaussianKernel.cpp
   FieldOfView.cpp
+  JacobianDeterminant.cpp
   StoppingRule.cpp
   Registration.cpp
   CpuFallback.cpp

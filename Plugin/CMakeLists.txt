@@ -31,11 +31,20 @@ target_compile_definitions(disc_plugin_core PUBLIC DISC_PLUGIN_VERSION="${PROJEC
 target_link_libraries(disc_plugin_core PUBLIC disc_dicom disc_pipeline disc_json disc_core jsoncpp_lib Threads::Threads)
 target_compile_options(disc_plugin_core PRIVATE -Wall -Wextra)
 
+# The review station's pure part (volumes, views, pixel maths, decisions), tested without Orthanc.
+add_library(disc_review STATIC SliceRendering.cpp ReviewVolumes.cpp ReviewViews.cpp ReviewCache.cpp ReviewDecision.cpp)
+target_include_directories(disc_review PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(disc_review PUBLIC disc_dicom disc_pipeline disc_core jsoncpp_lib Threads::Threads)
+target_compile_options(disc_review PRIVATE -Wall -Wextra)
+
 # Resources/WebApp embedded into the plugin (re-configured when they change).
 set(_webapp ${PROJECT_SOURCE_DIR}/Resources/WebApp)
 file(READ ${_webapp}/index.html DISC_WEBAPP_PAGE)
+file(READ ${_webapp}/app.js DISC_WEBAPP_SCRIPT)
+file(READ ${_webapp}/app.css DISC_WEBAPP_STYLE)
 file(READ ${_webapp}/explorer.js DISC_EXPLORER_JS)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_webapp}/index.html ${_webapp}/explorer.js)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${_webapp}/index.html ${_webapp}/app.js ${_webapp}/app.css ${_webapp}/explorer.js)
 configure_file(WebAppResources.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/WebAppResources.h @ONLY)
 
 add_library(OrthancDISC SHARED
@@ -50,9 +59,10 @@ add_library(OrthancDISC SHARED
   DiscPlugin.cpp
   RestApi.cpp
   WebApp.cpp
+  ReviewApi.cpp
 )
 target_include_directories(OrthancDISC PRIVATE ${ORTHANC_SDK_INCLUDE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(OrthancDISC PRIVATE disc_plugin_core)
+target_link_libraries(OrthancDISC PRIVATE disc_plugin_core disc_review)
 target_compile_options(OrthancDISC PRIVATE -Wall -Wextra)
 # Only the SDK entry points are exported; ITK and our own symbols stay private to the plugin.
 set_target_properties(OrthancDISC PROPERTIES

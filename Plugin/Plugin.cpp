@@ -4,6 +4,7 @@
 #include "OrthancApi.h"
 #include "RestApi.h"
 #include "RestCallback.h"
+#include "ReviewApi.h"
 #include "WebApp.h"
 
 #include <string>
@@ -58,6 +59,7 @@ extern "C"
                                             RestCallback<disc::GetSeriesRegistrations, OrthancPluginHttpMethod_Get>);
     OrthancPluginRegisterRestCallbackNoLock(context, "/disc/app",
                                             RestCallback<disc::GetWebApp, OrthancPluginHttpMethod_Get>);
+    disc::RegisterReviewRoutes(context);
     OrthancPluginExtendOrthancExplorer(context, disc::GetExplorerExtension());
     OrthancPluginRegisterOnChangeCallback(context, disc::OnChangeCallback);
     disc::LogWarning(std::string("version ") + DISC_PLUGIN_VERSION + " ready");

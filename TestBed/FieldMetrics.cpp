@@ -1,6 +1,7 @@
 #include "FieldMetrics.h"
 
 #include "Exception.h"
+#include "JacobianDeterminant.h"
 
 #include <algorithm>
 #include <vector>
@@ -78,47 +79,22 @@ namespace disc
   JacobianStats JacobianDeterminant(const DisplacementField& field, const Mask& region)
   {
     RequireSameGrid(field.geometry, region.geometry, "Jacobian");
-    const Geometry& g = field.geometry;
+    const Image det = JacobianDeterminantMap(field);
     JacobianStats s;
     s.min = INFINITY;
     s.max = -INFINITY;
     size_t folded = 0;
-    for (int k = 0; k < g.size[2]; k++)
+    for (size_t index = 0; index < det.voxels.size(); index++)
     {
-      for (int j = 0; j < g.size[1]; j++)
+      if (!region.voxels[index])
       {
-        for (int i = 0; i < g.size[0]; i++)
-        {
-          size_t index = g.Index(i, j, k);
-          if (!region.voxels[index])
-          {
-            continue;
-          }
-          // J[r][c] = delta + d u_r / d x_c, components and derivatives along the image axes.
-          double J[3][3];
-          int ijk[3] = {i, j, k};
-          for (int c = 0; c < 3; c++)
-          {
-            int lo[3] = {i, j, k}, hi[3] = {i, j, k};
-            lo[c] = std::max(0, ijk[c] - 1);
-            hi[c] = std::min(g.size[c] - 1, ijk[c] + 1);
-            double span = (hi[c] - lo[c]) * g.spacing[c];
-            size_t a = g.Index(lo[0], lo[1], lo[2]), b = g.Index(hi[0], hi[1], hi[2]);
-            for (int r = 0; r < 3; r++)
-            {
-              double derivative = span > 0 ? (field.axis[r][b] - field.axis[r][a]) / span : 0.0;
-              J[r][c] = (r == c ? 1.0 : 0.0) + derivative;
-            }
-          }
-          double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
-                       J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
-                       J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
-          s.min = std::min(s.min, det);
-          s.max = std::max(s.max, det);
-          folded += det <= 0;
-          s.count++;
-        }
+        continue;
       }
+      const double d = det.voxels[index];
+      s.min = std::min(s.min, d);
+      s.max = std::max(s.max, d);
+      folded += d <= 0;
+      s.count++;
     }
     if (s.count == 0)
     {

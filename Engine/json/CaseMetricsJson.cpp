@@ -44,11 +44,30 @@ namespace disc
     }
   }
 
+  Json::Value ConvergenceJson(const std::vector<IterationRecord>& log)
+  {
+    Json::Value c(Json::objectValue);
+    for (const char* key : {"Level", "Iteration", "L", "MeanA", "MeanB"})
+    {
+      c[key] = Json::Value(Json::arrayValue);
+    }
+    for (const IterationRecord& r : log)
+    {
+      c["Level"].append(r.level);
+      c["Iteration"].append(r.iteration);
+      c["L"].append(FiniteOrNull(r.l));
+      c["MeanA"].append(FiniteOrNull(r.meanA));
+      c["MeanB"].append(FiniteOrNull(r.meanB));
+    }
+    return c;
+  }
+
   Json::Value CaseMetricsJson(const CaseResult& result, const std::vector<Structure>* ctStructures)
   {
     Json::Value metrics(Json::objectValue);
     metrics["Rigid"] = RigidMetrics(result.rigid);
     metrics["Deformable"] = DeformableMetrics(result.registration, result.valid);
+    metrics["Convergence"] = ConvergenceJson(result.registration.log);
     Json::Value& structures = metrics["Structures"] = Json::Value(Json::arrayValue);
     for (size_t n = 0; ctStructures && n < ctStructures->size() && n < result.structures.size(); n++)
     {
