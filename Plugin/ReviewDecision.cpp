@@ -102,6 +102,7 @@ namespace disc
       return "";
     }
     const std::string credentials = DecodeBase64(header.substr(scheme.size()));
-    return credentials.substr(0, credentials.find(':'));  // never the password
+    const size_t colon = credentials.find(':');
+    return colon == std::string::npos ? "" : credentials.substr(0, colon);  // never the password
   }
 }

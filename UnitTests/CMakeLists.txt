@@ -4,6 +4,6 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 add_subdirectory(Support)
 # Each suite returns early when its dependencies are off.
-foreach(_suite Engine Cuda Itk Contours Pipeline Tools Parameters TestBed Integration Dicom Plugin)
+foreach(_suite Engine Cuda Itk Contours Pipeline Tools Parameters TestBed Integration Dicom Plugin Review)
   add_subdirectory(${_suite})
 endforeach()

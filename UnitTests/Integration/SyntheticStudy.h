@@ -18,7 +18,8 @@ namespace disc
   struct SyntheticStudyOptions
   {
     std::string patientId = "DISC-TEST-1";
-    std::string patientName = "Synthetic^Study";
+    // Markup characters, so that every page showing it proves it escapes DICOM values.
+    std::string patientName = "Synthetic^<script>x</script> & \"Q\"";
     Vec3 shiftMm{{4, -2, 3}};  // CBCT anatomy = CT anatomy translated by this (LPS mm)
     float gain = 0.9f;         // CBCT = gain * CT + offset inside the body
     float offset = -40;

@@ -26,6 +26,7 @@ import urllib.error
 import urllib.request
 
 import outputs_checks
+import review_checks
 
 HTTP_PORT = int(os.environ.get("DISC_TEST_HTTP_PORT", "18042"))
 DICOM_PORT = int(os.environ.get("DISC_TEST_DICOM_PORT", "14242"))
@@ -390,6 +391,7 @@ def main():
         outputs_checks.test_corrected_cbct(api, content, work)
         outputs_checks.test_structure_set(api, content)
         outputs_checks.test_forward(api, content, lambda path: get(path, peer_base))
+        review_checks.test_review_station(api, content)
         test_rest(content)
         test_bad_requests(case, content)
         broken_series = test_unusable_series(case, content)
