@@ -158,8 +158,12 @@ class Browser:
             time.sleep(0.1)
         raise RuntimeError("timed out waiting for " + what)
 
-    def navigate(self, url):
+    def navigate(self, url, timeout=30):
+        """Opens `url` and returns once its document (not the previous one) has loaded."""
+        self.evaluate("window.__previousDocument = true")
         self.call("Page.navigate", url=url)
+        self.wait_for("window.__previousDocument === undefined && document.readyState === 'complete'", timeout,
+                      "the page " + url)
 
     def screenshot(self, path):
         data = self.call("Page.captureScreenshot", format="png", captureBeyondViewport=True)["data"]

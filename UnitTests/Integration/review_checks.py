@@ -108,15 +108,18 @@ def js(value):
 
 
 def contour_planes(api, rtstruct, name):
-    """{z: (mean x, mean y)} of a structure's contours in the RTSTRUCT (LPS mm), from Orthanc's tags."""
+    """{z: (mean x, mean y)} of a structure's contours in the RTSTRUCT (LPS mm). Orthanc's tags
+    leave long values out, so each Contour Data is read through /content."""
     tags = api.get("/instances/%s/tags?simplify" % rtstruct)
     number = [r["ROINumber"] for r in tags["StructureSetROISequence"] if r["ROIName"] == name][0]
     planes = {}
-    for roi in tags["ROIContourSequence"]:
+    for r, roi in enumerate(tags["ROIContourSequence"]):
         if roi["ReferencedROINumber"] != number:
             continue
-        for contour in roi.get("ContourSequence", []):
-            values = [float(v) for v in contour["ContourData"].split("\\")]
+        for c in range(len(roi.get("ContourSequence") or [])):
+            status, data = api.request("GET", "/instances/%s/content/3006-0039/%d/3006-0040/%d/3006-0050"
+                                       % (rtstruct, r, c))
+            values = [float(v) for v in data.decode().strip("\x00 ").split("\\")]
             xs, ys, zs = values[0::3], values[1::3], values[2::3]
             planes[round(zs[0], 3)] = (sum(xs) / len(xs), sum(ys) / len(ys))
     return planes
@@ -219,8 +222,9 @@ def check_scrolling(api, browser):
     api.check(slider == 3 and "index=3" in after and stats_after["mean"] != stats_before["mean"],
               "the mouse wheel moves to slice 3 and the image changes (mean %.2f -> %.2f)"
               % (stats_before["mean"], stats_after["mean"]))
-    # Slice-change time in the browser on this small case (printed, not asserted).
-    times = [browser.evaluate("window.__disc.sliceChange(%d)" % (n % 5)) for n in range(10)]
+    # Slice-change time in the browser on this small case (printed, not asserted); a new level
+    # each time, so that no image comes from the browser's cache.
+    times = [browser.evaluate("review.level = %d; window.__disc.sliceChange(%d)" % (41 + n, n % 5)) for n in range(10)]
     print("  info  slice change with 3 images (request, render, PNG, decode): median %.0f ms, max %.0f ms"
           % (statistics.median(times), max(times)))
 
@@ -243,7 +247,8 @@ def check_decision(api, browser, content, shots):
     listed = [r for r in api.get("/disc/review") if r["Registration"] == registration][0]
     api.check(listed["Decision"] == stored, "the list carries the decision")
     browser.navigate(api.BASE + "/disc/app?registration=" + registration)
-    browser.wait_for("document.querySelector('#registrations tbody tr.rejected') !== null && "
+    browser.wait_for("document.readyState === 'complete' && "
+                     "document.querySelector('#registrations tbody tr.rejected') !== null && "
                      "document.getElementById('review').classList.contains('rejected')", 30, "the rejected marks")
     badge = browser.evaluate("document.querySelector('#registrations tbody tr.rejected .badge').textContent")
     shown = browser.evaluate("document.getElementById('decision-now').textContent")
@@ -270,14 +275,15 @@ def check_text_and_headers(api, browser):
 def check_series_link(api, browser, content):
     """Orthanc Explorer's target opens the series' latest registration; unknown series: a message."""
     browser.navigate(api.BASE + "/disc/app?series=" + content["CBCT"])
-    browser.wait_for("document.getElementById('review').hidden === false && "
+    browser.wait_for("document.readyState === 'complete' && document.getElementById('review').hidden === false && "
                      "document.querySelectorAll('#images img').length > 0", 60, "the review of the series")
     latest = sorted(api.get("/series/%s/disc" % content["CBCT"]), key=lambda r: r["Time"])[-1]
     opened = browser.evaluate("decodeURIComponent(document.querySelector('#images img').src)")
     api.check("/disc/review/%s/slice" % latest["Registration"] in opened, "?series= opens its latest registration")
     errors_before = list(browser.errors)
     browser.navigate(api.BASE + "/disc/app?series=no-such-series")
-    browser.wait_for("document.getElementById('message').textContent.includes('Unknown series')", 30,
+    browser.wait_for("document.readyState === 'complete' && "
+                     "document.getElementById('message').textContent.includes('Unknown series')", 30,
                      "the unknown-series message")
     api.check(True, "?series=<unknown> shows 'Unknown series'")
     return errors_before
