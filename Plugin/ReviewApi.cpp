@@ -153,6 +153,16 @@ namespace disc
       return planes;
     }
 
+    Json::Value ArrowScales(const ReviewVolumes& v)
+    {
+      Json::Value scales(Json::objectValue);
+      for (Plane plane : {Plane::Axial, Plane::Coronal, Plane::Sagittal})
+      {
+        scales[ToString(plane)] = ArrowScale(v, plane, ViewRequest().step);
+      }
+      return scales;
+    }
+
     Json::Value StructuresJson(const std::vector<StructureMask>& structures)
     {
       Json::Value list(Json::arrayValue);
@@ -236,6 +246,7 @@ namespace disc
       answer["CTStructures"] = StructuresJson(v->ctStructures);
       answer["CBCTStructures"] = StructuresJson(v->cbctStructures);
       answer["MaxDisplacementMm"] = v->maxDisplacementMm;
+      answer["ArrowScale"] = ArrowScales(*v);
       answer["MinJacobian"] = std::isfinite(v->minJacobian) ? Json::Value(v->minJacobian) : Json::Value();
       answer["ShareFolded"] = std::isfinite(v->shareFolded) ? Json::Value(v->shareFolded) : Json::Value();
       for (const std::string& name : ViewNames())

@@ -49,6 +49,13 @@ namespace disc
     return view == "ct" || view == "ct-structures";
   }
 
+  double ArrowScale(const ReviewVolumes& v, Plane plane, int step)
+  {
+    const SliceShape shape = ShapeOf(v.cbct.geometry, plane);
+    const double longestPixels = v.maxDisplacementMm / std::min(shape.pixelWidthMm, shape.pixelHeightMm);
+    return longestPixels > 0 ? std::max(1.0, 0.8 * step / longestPixels) : 1.0;
+  }
+
   RgbPicture RenderView(const ReviewVolumes& v, const ViewRequest& r)
   {
     const std::string& view = r.view;
@@ -94,7 +101,7 @@ namespace disc
     {
       const FieldSlice field = SampleFieldSlice(v, r.plane, r.index);
       Overlay(picture, MagnitudePicture(field.magnitude, v.maxDisplacementMm), kColourOpacity, &fov);
-      DrawArrows(picture, field.dx, field.dy, r.step, kArrowColour);
+      DrawArrows(picture, field.dx, field.dy, r.step, ArrowScale(v, r.plane, r.step), kArrowColour);
     }
     else if (view == "jacobian")
     {

@@ -10,7 +10,7 @@
 //   diff-rigid, diff-deformed, diff-corrected   CT - CBCT / corrected - CBCT, +-range HU
 //   field                        the CBCT with the displacement's magnitude (colour, full scale
 //                                at the largest in the field of view) and arrows every `step`
-//                                pixels, drawn at their length in pixels
+//                                pixels, drawn ArrowScale times their length
 //   jacobian                     the CBCT with det J (blue < 1 < red, log2 scale), det J <= 0 black
 //   cbct-structures              the CBCT with the propagated outlines and the field of view's
 //                                boundary (yellow)
@@ -40,6 +40,10 @@ namespace disc
 
   // True when the view is drawn on the CT's grid (else the CBCT's).
   bool OnCtGrid(const std::string& view);
+
+  // The field view's arrow magnification on a plane: the largest displacement in the field of
+  // view becomes 0.8 `step` pixels long, never shorter than it is (at least 1).
+  double ArrowScale(const ReviewVolumes& volumes, Plane plane, int step);
 
   // Throws Exception(BadRequest) for an unknown view or a slice outside the grid.
   RgbPicture RenderView(const ReviewVolumes& volumes, const ViewRequest& request);

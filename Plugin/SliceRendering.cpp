@@ -313,7 +313,8 @@ namespace disc
     }
   }
 
-  void DrawArrows(RgbPicture& picture, const Slice<float>& dx, const Slice<float>& dy, int step, const Rgb& colour)
+  void DrawArrows(RgbPicture& picture, const Slice<float>& dx, const Slice<float>& dy, int step, double scale,
+                  const Rgb& colour)
   {
     RequireSameSize(picture.width, picture.height, dx.width, dx.height, "arrows");
     RequireSameSize(dx.width, dx.height, dy.width, dy.height, "arrows");
@@ -322,7 +323,7 @@ namespace disc
     {
       for (int x = step / 2; x < picture.width; x += step)
       {
-        const double ux = dx.At(x, y), uy = dy.At(x, y);
+        const double ux = scale * dx.At(x, y), uy = scale * dy.At(x, y);
         const double length = std::hypot(ux, uy);
         if (!(length >= 0.5))
         {

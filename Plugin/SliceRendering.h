@@ -129,6 +129,8 @@ namespace disc
   // A straight line between two pixel positions (clipped to the picture).
   void DrawLine(RgbPicture& picture, double x0, double y0, double x1, double y1, const Rgb& colour);
 
-  // Arrows every `step` pixels from each pixel centre along (dx, dy) pixels, with a small head.
-  void DrawArrows(RgbPicture& picture, const Slice<float>& dx, const Slice<float>& dy, int step, const Rgb& colour);
+  // Arrows every `step` pixels from each pixel centre along scale * (dx, dy) pixels, with a small
+  // head; none where that is under half a pixel.
+  void DrawArrows(RgbPicture& picture, const Slice<float>& dx, const Slice<float>& dy, int step, double scale,
+                  const Rgb& colour);
 }

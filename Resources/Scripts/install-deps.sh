@@ -14,6 +14,7 @@ packages=(
   dicom3tools
   python3 curl
   python3-pydicom python3-numpy  # the integration test's independent REG reader
+  chromium  # the review station's end-to-end check (headless, driven over DevTools)
 )
 
 missing=()

@@ -264,8 +264,10 @@ function renderLegend() {
     legend.replaceChildren("CT: ", ...review.info.CTStructures.map(item), el("br"), "CBCT: ",
       ...review.info.CBCTStructures.map(item));
   } else if (panelName === "field") {
+    const scale = review.info.ArrowScale[control("plane").value];
     legend.replaceChildren("Colour: |u| from 0 (dark blue) to " + review.info.MaxDisplacementMm.toFixed(1) +
-      " mm (red); arrows: in-plane displacement at its length, every 16 pixels.");
+      " mm (red); arrows: the in-plane displacement every 16 pixels, drawn " + scale.toFixed(1) +
+      " times its length.");
   } else {
     legend.replaceChildren();
   }

@@ -194,13 +194,13 @@ namespace disc
   {
     RgbPicture p(16, 16);
     const Rgb white{{255, 255, 255}};
-    DrawArrows(p, Constant(16, 16, 4), Constant(16, 16, 0), 8, white);
+    DrawArrows(p, Constant(16, 16, 2), Constant(16, 16, 0), 8, 2.0, white);  // 2 pixels, twice as long
     // Arrows start at (4, 4), (12, 4), ... and reach 4 pixels to the right.
     EXPECT_EQ(p.Get(4, 4), white);
     EXPECT_EQ(p.Get(8, 4), white);
     EXPECT_NE(p.Get(4, 6), white);
     RgbPicture none(16, 16);
-    DrawArrows(none, Constant(16, 16, 0.2f), Constant(16, 16, 0.2f), 8, white);
+    DrawArrows(none, Constant(16, 16, 0.2f), Constant(16, 16, 0.2f), 8, 1.0, white);
     EXPECT_EQ(std::count(none.pixels.begin(), none.pixels.end(), 255), 0);
   }
 }
