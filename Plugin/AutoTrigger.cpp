@@ -125,15 +125,6 @@ namespace disc
       return "CBCT " + seriesId + ": no planning CT of patient \"" + cbct.dicomPatientId + "\" found";
     }
 
-    const std::string pair = choice.ct->id + "/" + cbct.id;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (registry_.HasPair(choice.ct->id, cbct.id) || !triedPairs_.insert(pair).second)
-      {
-        return "CBCT " + seriesId + " is already registered to CT " + choice.ct->id;
-      }
-    }
-
     RegistrationRequest request;
     request.ct = *choice.ct;
     request.cbct = cbct;
@@ -144,7 +135,10 @@ namespace disc
     request.parameters = config_.parameters;
     request.priority = config_.jobPriority;
     CheckRegistrationPair(request.ct, request.cbct);
-    submit_(request);
+    if (!submit_(request))
+    {
+      return "CBCT " + seriesId + " is already registered to CT " + choice.ct->id + " (or being registered)";
+    }
     skipped = false;
     return "CBCT " + seriesId + ": registration to CT " + choice.ct->id + " submitted" +
            (choice.structureSet != nullptr ? " with RTSTRUCT " + choice.structureSet->instanceId : " without structures");

@@ -1,9 +1,10 @@
 #pragma once
 // Automatic registration on arrival. Orthanc's change callback only enqueues the identifier of
 // each StableSeries (the REST API must not be called from inside it); a worker thread then
-// classifies the series, chooses the patient's planning CT and submits one job per new pair.
-// Our own outputs are ignored and a pair already registered (or tried since start-up) is not
-// submitted again; a REST request registers a pair again on demand. Every other series that is
+// classifies the series, chooses the patient's planning CT and submits the registration. Our
+// own outputs are ignored; the submitter answers whether a job was started or a registration of
+// the same content (ResultRegistry's key: a series that grew is new content) already exists or
+// runs, which is then reported as skipped. Every other series that is
 // not submitted (not a CBCT, no planning CT, already registered, an error) is logged as a
 // WARNING and recorded, with its reason, in AutomationEvents.
 #include "AutomationEvents.h"
@@ -17,7 +18,6 @@
 #include <deque>
 #include <functional>
 #include <mutex>
-#include <set>
 #include <string>
 #include <thread>
 
@@ -26,7 +26,8 @@ namespace disc
   class AutoTrigger
   {
   public:
-    using Submitter = std::function<void(const RegistrationRequest& request)>;
+    // True when a job was submitted; false when an existing registration answers the request.
+    using Submitter = std::function<bool(const RegistrationRequest& request)>;
     using Logger = std::function<void(LogLevel level, const std::string& message)>;
 
     AutoTrigger(IDicomStore& store, const Configuration& config, ResultRegistry& registry,
@@ -56,7 +57,6 @@ namespace disc
     std::mutex mutex_;
     std::condition_variable wake_;
     std::deque<std::string> queue_;
-    std::set<std::string> triedPairs_;
     bool stopping_ = false;
     std::thread worker_;
   };

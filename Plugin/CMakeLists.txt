@@ -21,7 +21,10 @@ add_library(disc_plugin_core STATIC
   Configuration.cpp
   SeriesClassifier.cpp
   RegistrationRequest.cpp
+  RegistrationKey.cpp
   ResultRegistry.cpp
+  StartupRecovery.cpp
+  OutputMark.cpp
   AutomationEvents.cpp
   AutoTrigger.cpp
   JobOutcome.cpp
@@ -45,6 +48,7 @@ add_library(OrthancDISC SHARED
   OrthancJob.cpp
   OrthancStore.cpp
   ResultUploader.cpp
+  BackgroundTasks.cpp
   ResultForwarder.cpp
   RegistrationJob.cpp
   DiscPlugin.cpp

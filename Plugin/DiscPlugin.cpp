@@ -1,31 +1,46 @@
 #include "DiscPlugin.h"
 
 #include "RegistrationJob.h"
+#include "SeriesClassifier.h"
+#include "StartupRecovery.h"
 
 namespace disc
 {
   namespace
   {
-    // Orthanc global property holding the registry (plugins use identifiers >= 1024).
+    // Orthanc global property holding the registry's index (plugins use identifiers >= 1024).
     const int32_t kRegistryProperty = 5466;
 
     std::unique_ptr<DiscPlugin> plugin_;
 
-    void SaveRegistry(const std::string& serialized)
+    void SaveRegistryIndex(const std::string& serialized)
     {
       if (OrthancPluginSetGlobalProperty(GetOrthancContext(), kRegistryProperty, serialized.c_str()) !=
           OrthancPluginErrorCode_Success)
       {
-        LogError("cannot save the list of registrations");
+        LogError("cannot save the index of registrations");
       }
+    }
+
+    // What the registry keeps to submit the registration again after a restart.
+    Json::Value Resubmission(const RegistrationRequest& request, bool automatic)
+    {
+      Json::Value json(Json::objectValue);
+      json["CT"] = request.ct.id;
+      json["CBCT"] = request.cbct.id;
+      json["RTSTRUCT"] = request.structureSet ? Json::Value(request.structureSet->instanceId) : Json::Value();
+      json["Parameters"] = ParametersToJson(request.parameters);
+      json["Priority"] = request.priority;
+      json["Automatic"] = automatic;
+      return json;
     }
   }
 
   DiscPlugin::DiscPlugin(Configuration config) :
     config_(std::move(config)),
-    registry_(SaveRegistry),
+    registry_(&store_, SaveRegistryIndex),
     trigger_(store_, config_, registry_, events_,
-             [this](const RegistrationRequest& request) { Submit(request, true); },
+             [this](const RegistrationRequest& request) { return Submit(request, true).isNew; },
              [](LogLevel level, const std::string& message) {
                if (level == LogLevel::Info)
                {
@@ -40,23 +55,176 @@ namespace disc
     RegistrationJob::SetConcurrency(config_.concurrentJobs);
   }
 
-  DiscPlugin::Submitted DiscPlugin::Submit(const RegistrationRequest& request, bool automatic)
+  DiscPlugin::~DiscPlugin()
+  {
+    background_.Stop();
+    trigger_.Stop();
+  }
+
+  bool DiscPlugin::IsActiveJob(const std::string& jobId)
+  {
+    Json::Value job;
+    if (jobId.empty() || !RestGetJsonIfExists(job, "/jobs/" + jobId))
+    {
+      return false;
+    }
+    const std::string state = job["State"].asString();
+    return state == "Pending" || state == "Running" || state == "Paused" || state == "Retry";
+  }
+
+  DiscPlugin::Submitted DiscPlugin::Submit(const RegistrationRequest& request, bool automatic, bool force)
+  {
+    ResultRegistry::ClaimRequest claim;
+    claim.key = KeyOfRequest(request);
+    claim.ct = request.ct.id;
+    claim.cbct = request.cbct.id;
+    claim.patient = request.cbct.patientId;
+    claim.patientId = request.cbct.dicomPatientId;
+    claim.request = Resubmission(request, automatic);
+    claim.automatic = automatic;
+    claim.force = force;
+    ResultRegistry::Claim claimed = registry_.ClaimRegistration(claim);
+    if (!claimed.isNew && claimed.entry.IsLive() && !IsActiveJob(claimed.entry.jobId))
+    {
+      // Its job is gone without telling the registry (cancelled before it started): a new claim.
+      registry_.Cancel(claimed.entry.id);
+      claimed = registry_.ClaimRegistration(claim);
+    }
+    if (claimed.isNew)
+    {
+      return SubmitJob(request, claimed.entry, automatic);
+    }
+
+    Submitted existing;
+    existing.isNew = false;
+    existing.jobId = claimed.entry.jobId;
+    if (claimed.entry.IsLive())
+    {
+      std::lock_guard<std::mutex> lock(outcomesMutex_);
+      existing.outcome = outcomes_[claimed.entry.id];
+    }
+    else
+    {
+      existing.registration = registry_.List("", claimed.entry.cbct);
+      for (const Json::Value& record : existing.registration)
+      {
+        if (record["Entry"].asString() == claimed.entry.id)
+        {
+          existing.registration = record;
+          break;
+        }
+      }
+      if (!existing.registration.isObject())  // failed or cancelled: the entry itself says why
+      {
+        existing.registration = EntryToJson(claimed.entry);
+      }
+    }
+    LogInfo("CBCT " + request.cbct.id + " to CT " + request.ct.id + ": answered by registration " +
+            claimed.entry.id + " (" + ToString(claimed.entry.state) + ")");
+    return existing;
+  }
+
+  DiscPlugin::Submitted DiscPlugin::SubmitJob(const RegistrationRequest& request, const RegistrationEntry& entry,
+                                              bool automatic)
   {
     Submitted submitted;
     submitted.outcome = std::make_shared<JobOutcome>();
-    std::unique_ptr<OrthancJob> job(
-      new RegistrationJob(request, config_, registry_, events_, automatic, submitted.outcome));
-    submitted.jobId = OrthancJob::Submit(std::move(job), request.priority);
-    LogInfo("job " + submitted.jobId + ": register CBCT " + request.cbct.id + " to CT " + request.ct.id);
+    std::unique_ptr<OrthancJob> job(new RegistrationJob(request, entry, config_, registry_, store_, events_,
+                                                        automatic, submitted.outcome));
+    try
+    {
+      submitted.jobId = OrthancJob::Submit(std::move(job), request.priority);
+    }
+    catch (...)
+    {
+      registry_.Remove(entry.id);
+      throw;
+    }
+    registry_.SetJob(entry.id, submitted.jobId);
+    {
+      std::lock_guard<std::mutex> lock(outcomesMutex_);
+      outcomes_[entry.id] = submitted.outcome;
+    }
+    LogInfo("job " + submitted.jobId + ": register CBCT " + request.cbct.id + " to CT " + request.ct.id +
+            " (registration " + entry.id + ")");
     return submitted;
   }
 
-  void DiscPlugin::OnOrthancStarted()
+  void DiscPlugin::Resume(const RegistrationEntry& entry)
   {
-    OrthancString stored(OrthancPluginGetGlobalProperty(GetOrthancContext(), kRegistryProperty, "[]"));
-    if (!registry_.Load(stored.ToString()))
+    const Json::Value& saved = entry.request;
+    RegistrationRequest request;
+    StoredStructureSet structureSet;
+    if (!store_.LookupSeries(request.ct, saved["CT"].asString()) ||
+        !store_.LookupSeries(request.cbct, saved["CBCT"].asString()) ||
+        (saved["RTSTRUCT"].isString() && !store_.LookupStructureSet(structureSet, saved["RTSTRUCT"].asString())))
     {
-      LogWarning("the stored list of registrations is unreadable; starting an empty one");
+      registry_.Fail(entry.id, "an input of the registration is gone");
+      LogWarning("registration " + entry.id + " not resumed: an input is gone");
+      return;
+    }
+    if (saved["RTSTRUCT"].isString())
+    {
+      request.structureSet = structureSet;
+    }
+    request.parameters = config_.parameters;
+    ApplyParametersJson(request.parameters, saved["Parameters"], "Parameters", true);
+    request.priority = saved["Priority"].asInt();
+    const bool automatic = saved["Automatic"].asBool();
+    if (KeyOfRequest(request) == entry.key)
+    {
+      SubmitJob(request, entry, automatic);
+    }
+    else
+    {
+      registry_.Remove(entry.id);  // the CBCT changed meanwhile: a registration of what it is now
+      Submit(request, automatic);
+    }
+  }
+
+  void DiscPlugin::Recover()
+  {
+    try
+    {
+      OrthancString stored(OrthancPluginGetGlobalProperty(GetOrthancContext(), kRegistryProperty, ""));
+      if (!stored.ToString().empty() && !registry_.Load(stored.ToString()))
+      {
+        LogWarning("the stored index of registrations is unreadable or of an older version; starting an empty one");
+      }
+      const RecoveryReport report = RecoverAtStartup(registry_, store_);
+      LogWarning("start-up: " + std::to_string(report.deletedSeries.size()) + " partial output series removed, " +
+                 std::to_string(report.completedMarks.size()) + " commits completed, " +
+                 std::to_string(report.forgottenRegistrations) + " registrations with deleted outputs forgotten, " +
+                 std::to_string(report.toResubmit.size()) + " interrupted registrations resubmitted");
+      for (const RegistrationEntry& entry : report.toResubmit)
+      {
+        try
+        {
+          Resume(entry);
+        }
+        catch (const std::exception& e)
+        {
+          registry_.Fail(entry.id, e.what());
+          LogError("registration " + entry.id + " not resumed: " + e.what());
+        }
+      }
+      if (config_.automaticProcessing)
+      {
+        const OutputPredicate recorded = [this](const StoredSeries& s) { return registry_.IsOutput(s); };
+        for (const std::string& id : report.unregistered)
+        {
+          StoredSeries series;
+          if (store_.LookupSeries(series, id) && IsCbct(series, config_.cbct) && !IsOwnOutput(series, recorded))
+          {
+            LogInfo("start-up: CBCT " + id + " was never registered");
+            trigger_.Enqueue(id);
+          }
+        }
+      }
+    }
+    catch (const std::exception& e)
+    {
+      LogError(std::string("start-up recovery failed: ") + e.what());
     }
     if (config_.automaticProcessing)
     {
@@ -64,8 +232,15 @@ namespace disc
     }
   }
 
+  void DiscPlugin::OnOrthancStarted()
+  {
+    background_.Start();
+    background_.Post([this] { Recover(); });
+  }
+
   void DiscPlugin::OnOrthancStopped()
   {
+    background_.Stop();
     trigger_.Stop();
   }
 
@@ -74,6 +249,26 @@ namespace disc
     if (config_.automaticProcessing)
     {
       trigger_.Enqueue(seriesId);
+    }
+  }
+
+  void DiscPlugin::OnSeriesDeleted(const std::string& seriesId)
+  {
+    if (registry_.OnSeriesDeleted(seriesId))
+    {
+      background_.Post([this] { SaveRegistryChanges(); });
+    }
+  }
+
+  void DiscPlugin::SaveRegistryChanges()
+  {
+    try
+    {
+      registry_.SaveChanges();
+    }
+    catch (const std::exception& e)
+    {
+      LogError(std::string("cannot save the registrations: ") + e.what());
     }
   }
 
@@ -113,6 +308,12 @@ namespace disc
           if (resourceType == OrthancPluginResourceType_Series && resourceId != nullptr)
           {
             GetPlugin().OnStableSeries(resourceId);
+          }
+          break;
+        case OrthancPluginChangeType_Deleted:
+          if (resourceType == OrthancPluginResourceType_Series && resourceId != nullptr)
+          {
+            GetPlugin().OnSeriesDeleted(resourceId);
           }
           break;
         default:

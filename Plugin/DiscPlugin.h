@@ -1,8 +1,15 @@
 #pragma once
 // The plugin's state, created once in OrthancPluginInitialize from the configuration: the
-// Orthanc-backed store, the registry of results (an Orthanc global property), the automatic
-// trigger, and job submission. REST handlers and the change callback reach it via GetPlugin().
+// Orthanc-backed store, the registry of registrations (metadata of the CBCTs, ResultRegistry.h),
+// the automatic trigger, and job submission, exactly once per content key. REST handlers and
+// the change callback reach it via GetPlugin().
+//
+// At start-up (OrthancStarted) a background thread loads the registry, removes the debris of
+// interrupted commits, resubmits the registrations that were queued or running when Orthanc
+// stopped (the durable queue is the registry itself) and hands the CBCTs that were stored but
+// never registered to the automatic trigger; the trigger starts after it.
 #include "AutoTrigger.h"
+#include "BackgroundTasks.h"
 #include "Configuration.h"
 #include "JobOutcome.h"
 #include "OrthancApi.h"
@@ -10,7 +17,9 @@
 #include "RegistrationRequest.h"
 #include "ResultRegistry.h"
 
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 
 namespace disc
@@ -19,6 +28,7 @@ namespace disc
   {
   public:
     explicit DiscPlugin(Configuration config);
+    ~DiscPlugin();
 
     const Configuration& GetConfiguration() const
     {
@@ -39,23 +49,36 @@ namespace disc
 
     struct Submitted
     {
-      std::string jobId;                     // Orthanc's job identifier
-      std::shared_ptr<JobOutcome> outcome;   // ends when the job does
+      std::string jobId;                    // Orthanc's job identifier (of the running job when not new)
+      std::shared_ptr<JobOutcome> outcome;  // ends when the job does; null for a committed registration
+      bool isNew = true;                    // false: an earlier request of the same content answers
+      Json::Value registration;             // when not new and committed: its record
     };
 
-    // Submits a RegistrationJob.
-    Submitted Submit(const RegistrationRequest& request, bool automatic);
+    // Claims the request's content key and submits a RegistrationJob, unless a registration of
+    // the same content exists or runs (see ResultRegistry::ClaimRegistration) and not `force`.
+    Submitted Submit(const RegistrationRequest& request, bool automatic, bool force = false);
 
     void OnOrthancStarted();
     void OnOrthancStopped();
     void OnStableSeries(const std::string& seriesId);
+    void OnSeriesDeleted(const std::string& seriesId);
 
   private:
+    Submitted SubmitJob(const RegistrationRequest& request, const RegistrationEntry& entry, bool automatic);
+    bool IsActiveJob(const std::string& jobId);
+    void Recover();
+    void Resume(const RegistrationEntry& entry);
+    void SaveRegistryChanges();
+
     Configuration config_;
     OrthancStore store_;
     ResultRegistry registry_;
     AutomationEvents events_;
     AutoTrigger trigger_;
+    BackgroundTasks background_;  // start-up recovery, then saves after deletions
+    std::mutex outcomesMutex_;
+    std::map<std::string, std::shared_ptr<JobOutcome>> outcomes_;  // by entry, for repeated synchronous requests
   };
 
   void CreatePlugin(Configuration config);

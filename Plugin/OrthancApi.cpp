@@ -156,6 +156,13 @@ namespace disc
     return buffer.ToJson();
   }
 
+  bool RestPutIfExists(const std::string& uri, const std::string& body)
+  {
+    MemoryBuffer buffer;
+    return OrthancPluginRestApiPut(GetOrthancContext(), *buffer, uri.c_str(), body.data(), body.size()) ==
+           OrthancPluginErrorCode_Success;
+  }
+
   bool RestDelete(const std::string& uri)
   {
     return OrthancPluginRestApiDelete(GetOrthancContext(), uri.c_str()) == OrthancPluginErrorCode_Success;

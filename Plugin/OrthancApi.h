@@ -76,5 +76,6 @@ namespace disc
   Json::Value RestGetJson(const std::string& uri);
   std::string RestGetBytes(const std::string& uri);
   Json::Value RestPostJson(const std::string& uri, const std::string& body);
+  bool RestPutIfExists(const std::string& uri, const std::string& body);
   bool RestDelete(const std::string& uri);
 }

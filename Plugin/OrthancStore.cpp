@@ -161,4 +161,65 @@ namespace disc
     }
     return result;
   }
+
+  namespace
+  {
+    std::string MetadataUri(const std::string& seriesId, int index)
+    {
+      return "/series/" + seriesId + "/metadata/" + std::to_string(index);
+    }
+  }
+
+  bool OrthancStore::GetSeriesMetadata(std::string& value, const std::string& seriesId, int index)
+  {
+    return RestGetIfExists(value, MetadataUri(seriesId, index));
+  }
+
+  bool OrthancStore::SetSeriesMetadata(const std::string& seriesId, int index, const std::string& value)
+  {
+    return RestPutIfExists(MetadataUri(seriesId, index), value);
+  }
+
+  bool OrthancStore::DeleteSeriesMetadata(const std::string& seriesId, int index)
+  {
+    return RestDelete(MetadataUri(seriesId, index));
+  }
+
+  bool OrthancStore::DeleteSeries(const std::string& seriesId)
+  {
+    return RestDelete("/series/" + seriesId);
+  }
+
+  std::vector<std::string> OrthancStore::FindSeriesByUid(const std::string& uid)
+  {
+    std::vector<std::string> found;
+    for (const Json::Value& match : RestPostJson("/tools/lookup", uid))
+    {
+      Json::Value instance;
+      if (match["Type"].asString() == "Series")
+      {
+        found.push_back(match["ID"].asString());
+      }
+      else if (match["Type"].asString() == "Instance" &&
+               RestGetJsonIfExists(instance, "/instances/" + match["ID"].asString()))
+      {
+        found.push_back(instance["ParentSeries"].asString());
+      }
+    }
+    return found;
+  }
+
+  std::vector<std::string> OrthancStore::ListAllSeries()
+  {
+    std::vector<std::string> ids;
+    Json::Value list;
+    if (RestGetJsonIfExists(list, "/series") && list.isArray())
+    {
+      for (const Json::Value& id : list)
+      {
+        ids.push_back(id.asString());
+      }
+    }
+    return ids;
+  }
 }

@@ -6,7 +6,6 @@
 #include "Exception.h"
 #include "RegisterCase.h"
 #include "ResultForwarder.h"
-#include "ResultUploader.h"
 #include "RunContext.h"
 
 #include <chrono>
@@ -155,13 +154,16 @@ namespace disc
     }
   }
 
-  RegistrationJob::RegistrationJob(RegistrationRequest request, const Configuration& config, ResultRegistry& registry,
-                                   AutomationEvents& events, bool automatic, std::shared_ptr<JobOutcome> outcome) :
+  RegistrationJob::RegistrationJob(RegistrationRequest request, RegistrationEntry entry, const Configuration& config,
+                                   ResultRegistry& registry, IResultStore& store, AutomationEvents& events,
+                                   bool automatic, std::shared_ptr<JobOutcome> outcome) :
     OrthancJob(kJobType),
     request_(std::move(request)),
+    entry_(std::move(entry)),
     outputs_{config.outputs, config.regGridSpacingMm, DISC_PLUGIN_VERSION},
     forwardTo_(config.forwardTo),
     registry_(registry),
+    store_(store),
     events_(events),
     automatic_(automatic),
     outcome_(std::move(outcome))
@@ -203,6 +205,8 @@ namespace disc
                                                       : Json::Value(Json::nullValue);
     content["Parameters"] = ParametersToJson(request_.parameters);
     content["Automatic"] = automatic_;
+    content["Entry"] = entry_.id;
+    content["Key"] = entry_.key.text;
     return content;
   }
 
@@ -217,6 +221,11 @@ namespace disc
     }
     // Short steps keep cancellation responsive (Orthanc calls Stop only between steps).
     changed_.wait_for(lock, std::chrono::milliseconds(200), [this] { return state_ != State::Running; });
+    if (state_ == State::Uploaded)
+    {
+      JoinWorker();
+      state_ = Commit() ? State::Succeeded : State::Failed;
+    }
     switch (state_)
     {
       case State::Succeeded:
@@ -235,10 +244,26 @@ namespace disc
       cancel_ = true;
     }
     JoinWorker();
+    if (reason != OrthancPluginJobStopReason_Paused && reason != OrthancPluginJobStopReason_Canceled)
+    {
+      return;  // success committed in Step; a failure discarded its upload in Work
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (state_ != State::Succeeded)
+    {
+      Discard();
+      if (reason == OrthancPluginJobStopReason_Canceled)
+      {
+        registry_.Cancel(entry_.id);
+      }
+      else
+      {
+        registry_.Requeue(entry_.id);
+      }
+    }
     if (reason == OrthancPluginJobStopReason_Paused)
     {
       // A paused job starts over when resumed.
-      std::lock_guard<std::mutex> lock(mutex_);
       state_ = State::Idle;
       UpdateProgress(0);
       UpdateContent(BaseContent());
@@ -249,6 +274,7 @@ namespace disc
   {
     JoinWorker();
     std::lock_guard<std::mutex> lock(mutex_);
+    registry_.Requeue(entry_.id);  // resubmitted after a failure or a cancel
     state_ = State::Idle;
     UpdateProgress(0);
     UpdateContent(BaseContent());
@@ -281,9 +307,8 @@ namespace disc
   {
     try
     {
-      const Json::Value content = Execute();
-      outcome_->Succeed(content);
-      Finish(State::Succeeded);
+      content_ = Execute();
+      Finish(State::Uploaded);
     }
     catch (const std::exception& e)
     {
@@ -293,8 +318,10 @@ namespace disc
       content["Error"] = e.what();
       content["ErrorKind"] = ToString(kind);
       UpdateContent(content);
-      if (kind != ErrorKind::Cancelled)
+      if (kind != ErrorKind::Cancelled)  // a cancel or pause is settled in Stop
       {
+        Discard();
+        registry_.Fail(entry_.id, e.what());
         LogError("registration of CBCT " + request_.cbct.id + " to CT " + request_.ct.id + " failed: " + e.what());
         if (automatic_)
         {
@@ -354,8 +381,15 @@ namespace disc
 
     context.Report(Stage::Upload, 0);
     step = Clock::now();
-    registry_.AnnounceOutputSeries(outputs.correctedSeriesUid);
-    const UploadedResults stored = UploadResults(outputs);
+    if (!registry_.BeginCommit(entry_.id, OutputUids(outputs)))
+    {
+      throw Exception(ErrorKind::BadInput, "the CBCT series " + request_.cbct.id + " was deleted during the registration");
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      pending_.reset(new PendingUpload(store_, OutputMark(entry_.id, entry_.key.text, request_.cbct.id, "pending")));
+    }
+    const UploadedResults stored = pending_->Store(outputs, cancel_);
     seconds.Add(Stage::Upload, SecondsSince(step));
 
     Json::Value content = BaseContent();
@@ -392,16 +426,42 @@ namespace disc
         events_.Record("failed", request_.cbct.id, reason);
       }
     }
+    context.CheckCancel();
     content["Stage"] = "done";
-
-    Json::Value record = content;
-    record["Time"] = UtcTimestamp();
-    registry_.Add(record);
-
-    UpdateContent(content);
-    UpdateProgress(1);
-    LogInfo("registered CBCT " + request_.cbct.id + " to CT " + request_.ct.id + " in " +
-            std::to_string(content["Seconds"].asDouble()) + " s on " + result.registration.backend);
     return content;
+  }
+
+  bool RegistrationJob::Commit()
+  {
+    Json::Value record = content_;
+    record["Time"] = UtcTimestamp();
+    if (!registry_.Commit(entry_.id, record))
+    {
+      Discard();
+      const std::string reason = "the CBCT series " + request_.cbct.id + " was deleted during the registration";
+      Json::Value content = BaseContent();
+      content["Error"] = reason;
+      content["ErrorKind"] = ToString(ErrorKind::BadInput);
+      UpdateContent(content);
+      outcome_->Fail(ErrorKind::BadInput, reason);
+      return false;
+    }
+    pending_->MarkCommitted();
+    pending_.reset();
+    UpdateContent(content_);
+    UpdateProgress(1);
+    outcome_->Succeed(content_);
+    LogInfo("registered CBCT " + request_.cbct.id + " to CT " + request_.ct.id + " in " +
+            std::to_string(content_["Seconds"].asDouble()) + " s on " + content_["Device"].asString());
+    return true;
+  }
+
+  void RegistrationJob::Discard()
+  {
+    if (pending_)
+    {
+      pending_->Discard();
+      pending_.reset();
+    }
   }
 }

@@ -5,7 +5,11 @@
 // rigid and deformable stages check every iteration.
 //
 // The data path, top to bottom in Execute: download the series -> ReadDicomCase ->
-// RegisterCase -> WriteDicomCase -> UploadResults (-> forward to "ForwardTo", ResultForwarder.h).
+// RegisterCase -> WriteDicomCase -> journal the output UIDs (ResultRegistry::BeginCommit) ->
+// PendingUpload (-> forward to "ForwardTo", ResultForwarder.h). The commit itself (the registry
+// entry, then the outputs' marks) runs in Step, on Orthanc's job thread: Orthanc delivers a
+// cancel only between steps, so a job that commits is never cancelled, and a cancelled (or
+// paused) job discards what it uploaded. A failure discards it too.
 // Progress follows the stages (RunContext); content while running: CT, CBCT, Parameters, Stage;
 // on success the results, the metrics, the seconds of each stage ("Stages") and "Forward" when
 // "ForwardTo" is set; on failure "Error" (the reason) and "ErrorKind".
@@ -15,6 +19,7 @@
 #include "OrthancJob.h"
 #include "RegistrationRequest.h"
 #include "ResultRegistry.h"
+#include "ResultUploader.h"
 
 #include <atomic>
 #include <condition_variable>
@@ -27,11 +32,13 @@ namespace disc
   class RegistrationJob : public OrthancJob
   {
   public:
-    // `config` gives the outputs' descriptions, the REG grid and the peer to forward to; a
-    // failed automatic job is recorded in `events`; `outcome` receives the job's end (success
-    // or failure) for a synchronous request.
-    RegistrationJob(RegistrationRequest request, const Configuration& config, ResultRegistry& registry,
-                    AutomationEvents& events, bool automatic, std::shared_ptr<JobOutcome> outcome);
+    // `entry` is the registry entry this job fulfils (claimed by the caller); `config` gives the
+    // outputs' descriptions, the REG grid and the peer to forward to; `store` marks and removes
+    // outputs; a failed automatic job is recorded in `events`; `outcome` receives the job's end
+    // (success or failure) for a synchronous request.
+    RegistrationJob(RegistrationRequest request, RegistrationEntry entry, const Configuration& config,
+                    ResultRegistry& registry, IResultStore& store, AutomationEvents& events, bool automatic,
+                    std::shared_ptr<JobOutcome> outcome);
     ~RegistrationJob() override;
 
     // How many registrations run at once; more jobs wait (cancellable) for a slot.
@@ -50,21 +57,26 @@ namespace disc
     {
       Idle,
       Running,
+      Uploaded,  // ready to commit
       Succeeded,
       Failed
     };
 
     void Work();
     Json::Value Execute();
+    bool Commit();
+    void Discard();
     void Finish(State state);
     void Report(double fraction, const std::string& stage);
     void JoinWorker();
     Json::Value BaseContent() const;
 
     const RegistrationRequest request_;
+    const RegistrationEntry entry_;
     const OutputOptions outputs_;
     const std::string forwardTo_;
     ResultRegistry& registry_;
+    IResultStore& store_;
     AutomationEvents& events_;
     const bool automatic_;
     const std::shared_ptr<JobOutcome> outcome_;
@@ -74,5 +86,7 @@ namespace disc
     std::mutex mutex_;
     std::condition_variable changed_;
     State state_ = State::Idle;
+    std::unique_ptr<PendingUpload> pending_;  // from the first upload to the commit or discard
+    Json::Value content_;                     // the content to commit
   };
 }

@@ -81,12 +81,12 @@ namespace disc
                                                const Configuration& config)
   {
     const Json::Value root = ParseBody(body);
-    static const std::set<std::string> known = {"CT", "CBCT", "RTSTRUCT", "Parameters", "Synchronous", "Priority"};
+    static const std::set<std::string> known = {"CT", "CBCT", "RTSTRUCT", "Parameters", "Synchronous", "Priority", "Force"};
     for (const std::string& key : root.getMemberNames())
     {
       if (known.count(key) == 0)
       {
-        throw Exception(ErrorKind::BadRequest, "Unknown key \"" + key + "\" (expected CT, CBCT, RTSTRUCT, Parameters, Synchronous, Priority)");
+        throw Exception(ErrorKind::BadRequest, "Unknown key \"" + key + "\" (expected CT, CBCT, RTSTRUCT, Parameters, Synchronous, Priority, Force)");
       }
     }
 
@@ -99,6 +99,14 @@ namespace disc
         throw Exception(ErrorKind::BadRequest, "\"Synchronous\" must be true or false");
       }
       request.synchronous = root["Synchronous"].asBool();
+    }
+    if (root.isMember("Force"))
+    {
+      if (!root["Force"].isBool())
+      {
+        throw Exception(ErrorKind::BadRequest, "\"Force\" must be true or false");
+      }
+      request.force = root["Force"].asBool();
     }
     if (root.isMember("Priority"))
     {

@@ -20,6 +20,7 @@ namespace disc
     RegistrationParams parameters;
     bool synchronous = false;
     int priority = 0;
+    bool force = false;  // "Force": register again even when the same content was registered
   };
 
   // Throws Exception(BadRequest) for malformed JSON and every check above. "RTSTRUCT" absent: the newest

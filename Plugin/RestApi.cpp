@@ -47,7 +47,14 @@ namespace disc
     DiscPlugin& plugin = GetPlugin();
     const RegistrationRequest registration =
       ParseRegistrationRequest(request.Body(), plugin.GetStore(), plugin.GetConfiguration());
-    const DiscPlugin::Submitted job = plugin.Submit(registration, false);
+    const DiscPlugin::Submitted job = plugin.Submit(registration, false, registration.force);
+    if (!job.isNew && !job.outcome)  // the same content was registered: its record answers
+    {
+      Json::Value answer = job.registration;
+      answer["Existing"] = true;
+      AnswerJson(request.output, answer);
+      return;
+    }
     if (registration.synchronous)
     {
       AnswerWhenFinished(request.output, job);
@@ -56,6 +63,10 @@ namespace disc
     Json::Value answer(Json::objectValue);
     answer["ID"] = job.jobId;
     answer["Path"] = "/jobs/" + job.jobId;
+    if (!job.isNew)
+    {
+      answer["Existing"] = true;  // the job already registering the same content
+    }
     AnswerJson(request.output, answer);
   }
 

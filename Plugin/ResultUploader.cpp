@@ -2,75 +2,90 @@
 
 #include "OrthancApi.h"
 
-#include <vector>
+#include <algorithm>
 
 namespace disc
 {
-  namespace
+  PendingUpload::PendingUpload(IResultStore& store, Json::Value pendingMark) :
+    store_(store),
+    mark_(std::move(pendingMark))
   {
-    class Upload
-    {
-    public:
-      ~Upload()
-      {
-        if (!committed_)
-        {
-          for (const std::string& id : stored_)
-          {
-            if (!RestDelete("/instances/" + id))
-            {
-              LogError("cannot remove the partial result instance " + id);
-            }
-          }
-        }
-      }
-
-      // Returns the parent series of the stored instance.
-      std::string Store(const DicomInstance& instance, std::string* instanceId = nullptr)
-      {
-        const Json::Value answer = RestPostJson("/instances", instance.bytes);
-        // AlreadyStored would mean a UID collision with an existing object: never ours to keep.
-        if (answer["Status"].asString() != "Success")
-        {
-          throw Exception(ErrorKind::Server, "Orthanc did not store the result instance " +
-                          instance.sopInstanceUid + " (" +
-                          answer["Status"].asString() + ")");
-        }
-        stored_.push_back(answer["ID"].asString());
-        if (instanceId != nullptr)
-        {
-          *instanceId = answer["ID"].asString();
-        }
-        return answer["ParentSeries"].asString();
-      }
-
-      void Commit()
-      {
-        committed_ = true;
-      }
-
-    private:
-      std::vector<std::string> stored_;
-      bool committed_ = false;
-    };
+    mark_["State"] = "pending";
   }
 
-  UploadedResults UploadResults(const DicomOutputs& output)
+  std::string PendingUpload::StoreInstance(const DicomInstance& instance, std::string* instanceId)
   {
-    UploadedResults results;
-    Upload upload;
-    for (const DicomInstance& slice : output.correctedCbct)
+    const Json::Value answer = RestPostJson("/instances", instance.bytes);
+    // AlreadyStored would mean a UID collision with an existing object: never ours to keep.
+    if (answer["Status"].asString() != "Success")
     {
-      results.correctedSeries = upload.Store(slice);
+      throw Exception(ErrorKind::Server, "Orthanc did not store the result instance " + instance.sopInstanceUid +
+                                           " (" + answer["Status"].asString() + ")");
     }
-    results.registrationSeries = upload.Store(output.registration, &results.registrationInstance);
-    if (output.structureSet)
+    const std::string series = answer["ParentSeries"].asString();
+    if (std::find(series_.begin(), series_.end(), series) == series_.end())
     {
+      series_.push_back(series);
+      if (!store_.SetSeriesMetadata(series, kOutputMarkMetadata, WriteJson(mark_, false)))
+      {
+        throw Exception(ErrorKind::Server, "cannot mark the output series " + series + " as pending");
+      }
+    }
+    if (instanceId != nullptr)
+    {
+      *instanceId = answer["ID"].asString();
+    }
+    return series;
+  }
+
+  UploadedResults PendingUpload::Store(const DicomOutputs& outputs, const std::atomic<bool>& cancel)
+  {
+    auto checkCancel = [&] {
+      if (cancel.load())
+      {
+        throw Exception(ErrorKind::Cancelled, "Cancelled while storing the results");
+      }
+    };
+    UploadedResults results;
+    for (const DicomInstance& slice : outputs.correctedCbct)
+    {
+      checkCancel();
+      results.correctedSeries = StoreInstance(slice, nullptr);
+    }
+    checkCancel();
+    results.registrationSeries = StoreInstance(outputs.registration, &results.registrationInstance);
+    if (outputs.structureSet)
+    {
+      checkCancel();
       std::string id;
-      results.structureSetSeries = upload.Store(*output.structureSet, &id);
+      results.structureSetSeries = StoreInstance(*outputs.structureSet, &id);
       results.structureSetInstance = id;
     }
-    upload.Commit();
     return results;
+  }
+
+  void PendingUpload::MarkCommitted()
+  {
+    Json::Value committed = mark_;
+    committed["State"] = "committed";
+    for (const std::string& series : series_)
+    {
+      if (!store_.SetSeriesMetadata(series, kOutputMarkMetadata, WriteJson(committed, false)))
+      {
+        LogWarning("cannot mark the output series " + series + " as committed (start-up will)");
+      }
+    }
+  }
+
+  void PendingUpload::Discard()
+  {
+    for (const std::string& series : series_)
+    {
+      if (!store_.DeleteSeries(series))
+      {
+        LogError("cannot remove the partial output series " + series + " (start-up will)");
+      }
+    }
+    series_.clear();
   }
 }

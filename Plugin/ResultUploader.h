@@ -1,11 +1,20 @@
 #pragma once
-// Stores a registration's outputs in Orthanc through POST /instances, all or nothing: when one
-// upload fails, the instances already stored by this call are deleted again (they are new
-// objects of ours; source instances are never touched).
+// Stores a registration's outputs in Orthanc (POST /instances) under a pending mark: each
+// output series carries kOutputMarkMetadata {"Entry", "Key", "CBCT", "State": "pending"} from
+// its first instance on, and only MarkCommitted (after the registry committed the entry) turns
+// it "committed". Discard deletes every series this upload created (always new series of ours,
+// with UIDs the writer made; source data is never touched). What a crash leaves behind is
+// found again through the mark or the registry's journal (StartupRecovery.h).
 #include "CaseWriting.h"
+#include "OutputMark.h"
+#include "ResultStore.h"
 
+#include <json/value.h>
+
+#include <atomic>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace disc
 {
@@ -18,6 +27,23 @@ namespace disc
     std::optional<std::string> structureSetSeries;
   };
 
-  // Throws Exception(Server) naming the object that could not be stored (after the rollback).
-  UploadedResults UploadResults(const DicomOutputs& output);
+  class PendingUpload
+  {
+  public:
+    PendingUpload(IResultStore& store, Json::Value pendingMark);
+
+    // Throws Exception(Cancelled) when `cancel` is raised between two instances, and
+    // Exception(Server) naming an instance Orthanc did not store; the caller then Discards.
+    UploadedResults Store(const DicomOutputs& outputs, const std::atomic<bool>& cancel);
+
+    void MarkCommitted();
+    void Discard();  // idempotent
+
+  private:
+    std::string StoreInstance(const DicomInstance& instance, std::string* instanceId);
+
+    IResultStore& store_;
+    Json::Value mark_;
+    std::vector<std::string> series_;  // created by this upload, in order
+  };
 }

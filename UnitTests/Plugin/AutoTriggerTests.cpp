@@ -1,6 +1,7 @@
 #include "AutoTrigger.h"
 
 #include "FakeStore.h"
+#include "RegistrationKey.h"
 
 #include <gtest/gtest.h>
 
@@ -18,8 +19,8 @@ namespace disc
     protected:
       AutoTriggerTest() :
         config_(DefaultConfiguration()),
-        registry_(nullptr),
-        trigger_(store_, config_, registry_, events_, [this](const RegistrationRequest& r) { Submitted(r); },
+        registry_(nullptr, nullptr),
+        trigger_(store_, config_, registry_, events_, [this](const RegistrationRequest& r) { return Submitted(r); },
                  [this](LogLevel level, const std::string& message) {
                    std::lock_guard<std::mutex> lock(mutex_);
                    (level == LogLevel::Warning ? warnings_ : infos_).push_back(message);
@@ -34,11 +35,22 @@ namespace disc
         store_.AddStructureSet("rt", "p1", "1.2.3.ct");
       }
 
-      void Submitted(const RegistrationRequest& r)
+      // As the plugin does: a job only for content the registry has not claimed yet.
+      bool Submitted(const RegistrationRequest& r)
       {
+        ResultRegistry::ClaimRequest claim;
+        claim.key = KeyOfRequest(r);
+        claim.ct = r.ct.id;
+        claim.cbct = r.cbct.id;
+        claim.automatic = true;
+        if (!registry_.ClaimRegistration(claim).isNew)
+        {
+          return false;
+        }
         std::lock_guard<std::mutex> lock(mutex_);
         submitted_.push_back(r);
         changed_.notify_all();
+        return true;
       }
 
       FakeStore store_;
@@ -68,15 +80,15 @@ namespace disc
     EXPECT_EQ(1u, submitted_.size());
   }
 
-  TEST_F(AutoTriggerTest, PairsInTheRegistryAreNotSubmitted)
+  TEST_F(AutoTriggerTest, ACbctThatGrewIsRegisteredAgain)
   {
-    Json::Value record(Json::objectValue);
-    record["CT"] = "ct";
-    record["CBCT"] = "cbct";
-    record["Time"] = "20240101T000000";
-    registry_.Add(record);
-    trigger_.Process("cbct");
-    EXPECT_TRUE(submitted_.empty());
+    store_.AddSeries("bursts", "p1", "CT", "CBCT fx2", "Varian Medical Systems").instances = {"i1", "i2"};
+    trigger_.Process("bursts");
+    EXPECT_NE(std::string::npos, trigger_.Process("bursts").find("already registered"));
+    store_.AddSeries("bursts", "p1", "CT", "CBCT fx2", "Varian Medical Systems").instances = {"i1", "i2", "i3"};
+    EXPECT_NE(std::string::npos, trigger_.Process("bursts").find("submitted"));
+    ASSERT_EQ(2u, submitted_.size());
+    EXPECT_EQ(3u, submitted_[1].cbct.instances.size());
   }
 
   TEST_F(AutoTriggerTest, IgnoresWhatIsNotANewCbct)
@@ -125,12 +137,18 @@ namespace disc
     EXPECT_TRUE(submitted_.empty());
   }
 
-  TEST_F(AutoTriggerTest, AnnouncedOutputsAreIgnoredBeforeTheyAreRecorded)
+  TEST_F(AutoTriggerTest, OutputsBeingUploadedAreIgnored)
   {
     StoredSeries& corrected = store_.AddSeries("corrected-2", "p1", "CT", "CBCT corrected", "Varian Medical Systems");
-    registry_.AnnounceOutputSeries(corrected.seriesInstanceUid);
+    trigger_.Process("cbct");
+    ASSERT_EQ(1u, submitted_.size());
+    ResultRegistry::ClaimRequest claim;
+    claim.key = KeyOfRequest(submitted_[0]);
+    claim.cbct = "cbct";
+    const std::string entry = registry_.ClaimRegistration(claim).entry.id;
+    ASSERT_TRUE(registry_.BeginCommit(entry, {corrected.seriesInstanceUid}));
     EXPECT_NE(std::string::npos, trigger_.Process("corrected-2").find("DISC output"));
-    EXPECT_TRUE(submitted_.empty());
+    EXPECT_EQ(1u, submitted_.size());
   }
 
   TEST_F(AutoTriggerTest, WorkerThreadProcessesTheQueue)

@@ -6,6 +6,9 @@ endif()
 
 add_executable(disc-plugin-tests
   FakeStore.cpp
+  FakeResultStore.cpp
+  RegistrationKeyTests.cpp
+  StartupRecoveryTests.cpp
   ConfigurationTests.cpp
   SeriesClassifierTests.cpp
   RegistrationRequestTests.cpp

@@ -1,0 +1,31 @@
+#pragma once
+// One worker thread running queued tasks in order, for work that must not run inside Orthanc's
+// change callback (which may not call the REST API): the start-up recovery, saving the
+// registry after a deletion. Stop drops the tasks not begun and waits for the running one.
+#include <condition_variable>
+#include <deque>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+namespace disc
+{
+  class BackgroundTasks
+  {
+  public:
+    ~BackgroundTasks();
+
+    void Start();
+    void Stop();
+    void Post(std::function<void()> task);  // never blocks on the task
+
+  private:
+    void Run();
+
+    std::mutex mutex_;
+    std::condition_variable wake_;
+    std::deque<std::function<void()>> tasks_;
+    bool stopping_ = false;
+    std::thread worker_;
+  };
+}

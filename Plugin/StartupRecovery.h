@@ -1,0 +1,29 @@
+#pragma once
+// What the plugin does at start-up, before any job runs, so that an interrupted commit leaves
+// nothing visible and no CBCT is forgotten:
+//  1. the outputs a live (queued or committing) entry journaled are deleted, unless a mark
+//     names another entry, and the entry is queued again (it is then resubmitted);
+//  2. every series marked "pending" whose entry did not commit is deleted (e.g. its CBCT was
+//     deleted during the upload); a pending mark of a committed entry is completed;
+//  3. visible registrations whose outputs are gone are forgotten (deleted while stopped);
+//  4. CBCT candidates: series with neither entries nor a mark, for the automatic trigger.
+// Pure over IResultStore, so the unit tests drive it with an in-memory store.
+#include "ResultRegistry.h"
+#include "ResultStore.h"
+
+#include <string>
+#include <vector>
+
+namespace disc
+{
+  struct RecoveryReport
+  {
+    std::vector<std::string> deletedSeries;    // debris removed
+    std::vector<std::string> completedMarks;   // pending marks of committed entries
+    size_t forgottenRegistrations = 0;         // their outputs were gone
+    std::vector<std::string> unregistered;     // series without entries or mark
+    std::vector<RegistrationEntry> toResubmit; // live entries, queued again
+  };
+
+  RecoveryReport RecoverAtStartup(ResultRegistry& registry, IResultStore& store);
+}
