@@ -2,6 +2,8 @@
 
 #include "SeriesClassifier.h"
 
+#include <algorithm>
+
 namespace disc
 {
   AutoTrigger::AutoTrigger(IDicomStore& store, const Configuration& config, ResultRegistry& registry,
@@ -118,7 +120,15 @@ namespace disc
     }
 
     const std::vector<StoredSeries> series = store_.ListPatientSeries(cbct.patientId);
-    const std::vector<StoredStructureSet> structureSets = store_.ListPatientStructureSets(cbct.patientId);
+    std::vector<StoredStructureSet> structureSets = store_.ListPatientStructureSets(cbct.patientId);
+    // Our propagated RTSTRUCTs reference earlier CBCTs: they must not make one a planning CT.
+    structureSets.erase(std::remove_if(structureSets.begin(), structureSets.end(),
+                                       [&](const StoredStructureSet& set) {
+                                         StoredSeries series;
+                                         series.id = set.seriesId;
+                                         return recorded(series);
+                                       }),
+                        structureSets.end());
     const PlanningCtChoice choice = ChoosePlanningCt(cbct, series, structureSets, config_, recorded);
     if (choice.ct == nullptr)
     {

@@ -4,12 +4,15 @@
 #include "SeriesClassifier.h"
 #include "StartupRecovery.h"
 
+#include <chrono>
+
 namespace disc
 {
   namespace
   {
     // Orthanc global property holding the registry's index (plugins use identifiers >= 1024).
     const int32_t kRegistryProperty = 5466;
+    const std::chrono::seconds kRecoveryWait(60);
 
     std::unique_ptr<DiscPlugin> plugin_;
 
@@ -63,8 +66,12 @@ namespace disc
 
   bool DiscPlugin::IsActiveJob(const std::string& jobId)
   {
+    if (jobId.empty())
+    {
+      return true;  // claimed a moment ago, its job is being submitted
+    }
     Json::Value job;
-    if (jobId.empty() || !RestGetJsonIfExists(job, "/jobs/" + jobId))
+    if (!RestGetJsonIfExists(job, "/jobs/" + jobId))
     {
       return false;
     }
@@ -72,7 +79,22 @@ namespace disc
     return state == "Pending" || state == "Running" || state == "Paused" || state == "Retry";
   }
 
+  void DiscPlugin::WaitUntilRecovered()
+  {
+    std::unique_lock<std::mutex> lock(recoveredMutex_);
+    if (!recoveredChanged_.wait_for(lock, kRecoveryWait, [this] { return recovered_; }))
+    {
+      throw Exception(ErrorKind::Server, "the plugin is still recovering its registrations after the start; try again");
+    }
+  }
+
   DiscPlugin::Submitted DiscPlugin::Submit(const RegistrationRequest& request, bool automatic, bool force)
+  {
+    WaitUntilRecovered();
+    return ClaimAndSubmit(request, automatic, force);
+  }
+
+  DiscPlugin::Submitted DiscPlugin::ClaimAndSubmit(const RegistrationRequest& request, bool automatic, bool force)
   {
     ResultRegistry::ClaimRequest claim;
     claim.key = KeyOfRequest(request);
@@ -101,7 +123,16 @@ namespace disc
     if (claimed.entry.IsLive())
     {
       std::lock_guard<std::mutex> lock(outcomesMutex_);
-      existing.outcome = outcomes_[claimed.entry.id];
+      const auto found = outcomes_.find(claimed.entry.id);
+      if (found != outcomes_.end())
+      {
+        existing.outcome = found->second;
+      }
+      else  // nobody here waits on it: its job answers
+      {
+        existing.registration["ID"] = claimed.entry.jobId;
+        existing.registration["Path"] = "/jobs/" + claimed.entry.jobId;
+      }
     }
     else
     {
@@ -178,7 +209,7 @@ namespace disc
     else
     {
       registry_.Remove(entry.id);  // the CBCT changed meanwhile: a registration of what it is now
-      Submit(request, automatic);
+      ClaimAndSubmit(request, automatic, false);
     }
   }
 
@@ -226,6 +257,12 @@ namespace disc
     {
       LogError(std::string("start-up recovery failed: ") + e.what());
     }
+    {
+      // From here on requests may claim: the registry is loaded, clean and its work resubmitted.
+      std::lock_guard<std::mutex> lock(recoveredMutex_);
+      recovered_ = true;
+    }
+    recoveredChanged_.notify_all();
     if (config_.automaticProcessing)
     {
       trigger_.Start();

@@ -17,6 +17,7 @@
 #include "RegistrationRequest.h"
 #include "ResultRegistry.h"
 
+#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -57,6 +58,8 @@ namespace disc
 
     // Claims the request's content key and submits a RegistrationJob, unless a registration of
     // the same content exists or runs (see ResultRegistry::ClaimRegistration) and not `force`.
+    // Waits (bounded) for the start-up recovery: claims need the loaded registry. Throws
+    // Exception(Server) when it is still running.
     Submitted Submit(const RegistrationRequest& request, bool automatic, bool force = false);
 
     void OnOrthancStarted();
@@ -65,11 +68,13 @@ namespace disc
     void OnSeriesDeleted(const std::string& seriesId);
 
   private:
+    Submitted ClaimAndSubmit(const RegistrationRequest& request, bool automatic, bool force);
     Submitted SubmitJob(const RegistrationRequest& request, const RegistrationEntry& entry, bool automatic);
     bool IsActiveJob(const std::string& jobId);
     void Recover();
     void Resume(const RegistrationEntry& entry);
     void SaveRegistryChanges();
+    void WaitUntilRecovered();
 
     Configuration config_;
     OrthancStore store_;
@@ -77,6 +82,9 @@ namespace disc
     AutomationEvents events_;
     AutoTrigger trigger_;
     BackgroundTasks background_;  // start-up recovery, then saves after deletions
+    std::mutex recoveredMutex_;
+    std::condition_variable recoveredChanged_;
+    bool recovered_ = false;
     std::mutex outcomesMutex_;
     std::map<std::string, std::shared_ptr<JobOutcome>> outcomes_;  // by entry, for repeated synchronous requests
   };

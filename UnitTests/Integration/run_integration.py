@@ -9,7 +9,8 @@ with its own temporary storage, a short StableAge and the built plugin; writes t
 study with disc-integration-case; sends the CT and RTSTRUCT by POST /instances and the CBCT by
 C-STORE (storescu) so that the automatic path runs; then checks jobs, outputs (dciodvfy, Dice
 against the truth), the REST API's answers and errors, cancellation, and that an unusable series
-fails with nothing written; outputs_checks.py checks what the outputs are worth downstream.
+fails with nothing written; outputs_checks.py checks what the outputs are worth downstream;
+fault_checks.py (its own Orthanc, 4 ports above) cancels and kills jobs in every stage and restarts.
 Python standard library only; outputs_checks.py runs reg_reader.py with Debian's python3 (pydicom).
 """
 
@@ -25,6 +26,7 @@ import time
 import urllib.error
 import urllib.request
 
+import fault_checks
 import outputs_checks
 
 HTTP_PORT = int(os.environ.get("DISC_TEST_HTTP_PORT", "18042"))
@@ -407,6 +409,7 @@ def main():
         stop_orthanc(peer)
     check(process.returncode == 0, "Orthanc stopped cleanly in %.1f s (exit code %s)"
           % (time.time() - stopping, process.returncode))
+    fault_checks.run(api, BUILD, work, plugin, case)
 
     with open(log) as f:
         crashes = [l for l in f if re.search(r"Segmentation|terminate called|Aborted", l)]

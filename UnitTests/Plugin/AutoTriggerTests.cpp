@@ -91,6 +91,25 @@ namespace disc
     EXPECT_EQ(3u, submitted_[1].cbct.instances.size());
   }
 
+  TEST_F(AutoTriggerTest, OurPropagatedStructuresDoNotMakeASeriesThePlanningCt)
+  {
+    // A newer CT-modality series no CBCT rule knows, that one of our RTSTRUCTs references.
+    store_.AddSeries("other-scan", "p1", "CT", "Wide scan", "Acme", "20240301000000");
+    store_.AddStructureSet("rt-out", "p1", "1.2.3.other-scan", "20240302000000");
+    ResultRegistry::ClaimRequest claim;
+    claim.key = MakeRegistrationKey("ct", "other-scan", "", Json::Value(), 2);
+    claim.cbct = "other-scan";
+    const std::string entry = registry_.ClaimRegistration(claim).entry.id;
+    ASSERT_TRUE(registry_.BeginCommit(entry, {"uid"}));
+    Json::Value record(Json::objectValue);
+    record["RTSTRUCTSeries"] = "series-rt-out";
+    ASSERT_TRUE(registry_.Commit(entry, record));
+
+    trigger_.Process("cbct");
+    ASSERT_EQ(1u, submitted_.size());
+    EXPECT_EQ("ct", submitted_[0].ct.id);
+  }
+
   TEST_F(AutoTriggerTest, IgnoresWhatIsNotANewCbct)
   {
     EXPECT_NE(std::string::npos, trigger_.Process("ct").find("not a CBCT"));
