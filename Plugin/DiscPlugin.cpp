@@ -239,6 +239,7 @@ namespace disc
           LogError("registration " + entry.id + " not resumed: " + e.what());
         }
       }
+      MarkRecovered();  // the scan below only feeds the automation, which has not started
       if (config_.automaticProcessing)
       {
         const OutputPredicate recorded = [this](const StoredSeries& s) { return registry_.IsOutput(s); };
@@ -257,16 +258,21 @@ namespace disc
     {
       LogError(std::string("start-up recovery failed: ") + e.what());
     }
+    MarkRecovered();
+    if (config_.automaticProcessing)
+    {
+      trigger_.Start();
+    }
+  }
+
+  void DiscPlugin::MarkRecovered()
+  {
     {
       // From here on requests may claim: the registry is loaded, clean and its work resubmitted.
       std::lock_guard<std::mutex> lock(recoveredMutex_);
       recovered_ = true;
     }
     recoveredChanged_.notify_all();
-    if (config_.automaticProcessing)
-    {
-      trigger_.Start();
-    }
   }
 
   void DiscPlugin::OnOrthancStarted()

@@ -75,6 +75,7 @@ namespace disc
     void Resume(const RegistrationEntry& entry);
     void SaveRegistryChanges();
     void WaitUntilRecovered();
+    void MarkRecovered();
 
     Configuration config_;
     OrthancStore store_;
