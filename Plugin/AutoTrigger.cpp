@@ -2,6 +2,8 @@
 
 #include "SeriesClassifier.h"
 
+#include <algorithm>
+
 namespace disc
 {
   AutoTrigger::AutoTrigger(IDicomStore& store, const Configuration& config, ResultRegistry& registry,
@@ -118,20 +120,19 @@ namespace disc
     }
 
     const std::vector<StoredSeries> series = store_.ListPatientSeries(cbct.patientId);
-    const std::vector<StoredStructureSet> structureSets = store_.ListPatientStructureSets(cbct.patientId);
+    std::vector<StoredStructureSet> structureSets = store_.ListPatientStructureSets(cbct.patientId);
+    // Our propagated RTSTRUCTs reference earlier CBCTs: they must not make one a planning CT.
+    structureSets.erase(std::remove_if(structureSets.begin(), structureSets.end(),
+                                       [&](const StoredStructureSet& set) {
+                                         StoredSeries series;
+                                         series.id = set.seriesId;
+                                         return recorded(series);
+                                       }),
+                        structureSets.end());
     const PlanningCtChoice choice = ChoosePlanningCt(cbct, series, structureSets, config_, recorded);
     if (choice.ct == nullptr)
     {
       return "CBCT " + seriesId + ": no planning CT of patient \"" + cbct.dicomPatientId + "\" found";
-    }
-
-    const std::string pair = choice.ct->id + "/" + cbct.id;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (registry_.HasPair(choice.ct->id, cbct.id) || !triedPairs_.insert(pair).second)
-      {
-        return "CBCT " + seriesId + " is already registered to CT " + choice.ct->id;
-      }
     }
 
     RegistrationRequest request;
@@ -144,7 +145,10 @@ namespace disc
     request.parameters = config_.parameters;
     request.priority = config_.jobPriority;
     CheckRegistrationPair(request.ct, request.cbct);
-    submit_(request);
+    if (!submit_(request))
+    {
+      return "CBCT " + seriesId + " is already registered to CT " + choice.ct->id + " (or being registered)";
+    }
     skipped = false;
     return "CBCT " + seriesId + ": registration to CT " + choice.ct->id + " submitted" +
            (choice.structureSet != nullptr ? " with RTSTRUCT " + choice.structureSet->instanceId : " without structures");

@@ -84,7 +84,8 @@ function registrationRow(r) {
   const row = el("tr", { className: r.Decision && r.Decision.Decision === "rejected" ? "rejected" : "" },
     el("td", {}, dicomName(r.PatientName)), el("td", {}, r.PatientID),
     el("td", {}, dicomDate(r.CBCTDate, r.CBCTTime)), el("td", {}, r.CBCTDescription),
-    el("td", {}, r.CTDescription), el("td", {}, "done"), el("td", {}, decisionBadge(r.Decision)),
+    el("td", {}, r.CTDescription),
+    el("td", {}, r.State === "superseded" ? "superseded (the CBCT grew)" : "done"), el("td", {}, decisionBadge(r.Decision)),
     el("td", {}, Number(r.Seconds).toFixed(1)), el("td", {}, open));
   row.dataset.registration = r.Registration;
   return row;

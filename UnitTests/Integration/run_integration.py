@@ -9,7 +9,8 @@ with its own temporary storage, a short StableAge and the built plugin; writes t
 study with disc-integration-case; sends the CT and RTSTRUCT by POST /instances and the CBCT by
 C-STORE (storescu) so that the automatic path runs; then checks jobs, outputs (dciodvfy, Dice
 against the truth), the REST API's answers and errors, cancellation, and that an unusable series
-fails with nothing written; outputs_checks.py checks what the outputs are worth downstream.
+fails with nothing written; outputs_checks.py checks what the outputs are worth downstream;
+fault_checks.py (its own Orthanc, 4 ports above) cancels and kills jobs in every stage and restarts.
 Python standard library only; outputs_checks.py runs reg_reader.py with Debian's python3 (pydicom).
 """
 
@@ -18,6 +19,7 @@ import os
 import re
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import tempfile
@@ -25,6 +27,7 @@ import time
 import urllib.error
 import urllib.request
 
+import fault_checks
 import outputs_checks
 import review_checks
 
@@ -158,7 +161,20 @@ def write_peer_configuration(work):
     return path
 
 
+def require_free_ports(config):
+    """Refuses to start where another server (another test run, a developer's Orthanc) holds one of
+    the configuration's ports: the checks would otherwise talk to it."""
+    with open(config) as f:
+        settings = json.load(f)
+    for key in ("HttpPort", "DicomPort"):
+        with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+            if probe.connect_ex(("127.0.0.1", settings[key])) == 0:
+                raise RuntimeError("port %d (%s of %s) is already in use; set DISC_TEST_HTTP_PORT / "
+                                   "DISC_TEST_DICOM_PORT to free ones" % (settings[key], key, config))
+
+
 def start_orthanc(config, log_path, base=None):
+    require_free_ports(config)
     log = open(log_path, "w")
     process = subprocess.Popen([ORTHANC, "--verbose", config], stdout=log, stderr=subprocess.STDOUT)
 
@@ -257,9 +273,10 @@ def test_rest(content):
     check(answer.get("Parameters", {}).get("Mode") == "demons", "request parameters override the defaults")
     check(answer.get("RTSTRUCT") is not None, "the CT's RTSTRUCT was found by default")
 
+    # Forced: the review check may already have registered this content (a repeat would answer it).
     status, answer = request("POST", "/disc/register", {"CT": content["CT"], "CBCT": content["CBCT"],
-                                                        "RTSTRUCT": None, "Parameters": {"Levels": 1,
-                                                        "MaxIterationsPerLevel": 5}})
+                                                        "RTSTRUCT": None, "Force": True,
+                                                        "Parameters": {"Levels": 1, "MaxIterationsPerLevel": 5}})
     check(status == 200 and set(answer) == {"ID", "Path"} and answer["Path"] == "/jobs/" + answer["ID"],
           "asynchronous POST answers ID and Path")
     job = wait_job(answer["ID"])
@@ -409,6 +426,7 @@ def main():
         stop_orthanc(peer)
     check(process.returncode == 0, "Orthanc stopped cleanly in %.1f s (exit code %s)"
           % (time.time() - stopping, process.returncode))
+    fault_checks.run(api, BUILD, work, plugin, case)
 
     with open(log) as f:
         crashes = [l for l in f if re.search(r"Segmentation|terminate called|Aborted", l)]
