@@ -2,6 +2,8 @@
 
 #include "Exception.h"
 
+#include <algorithm>
+
 namespace disc
 {
   namespace
@@ -18,6 +20,25 @@ namespace disc
         throw Exception(e.GetKind(), "The " + what + " cannot be used: " + e.what());
       }
     }
+
+    // A series the plugin wrote says so in its own attributes (which survive a restart, a
+    // lost registry and forwarding): our Contributing Equipment, or our Manufacturer on a
+    // derived image (synthetic test images carry our Manufacturer as ORIGINAL images).
+    // Registering it again would register a result to its own source.
+    void RefuseDiscOutput(const SeriesInfo& info, const std::string& what)
+    {
+      const auto& equipment = info.contributingManufacturers;
+      const bool derived = info.imageType.rfind("DERIVED", 0) == 0;
+      const bool ours = (derived && info.manufacturer == kDiscManufacturer) ||
+                        std::find(equipment.begin(), equipment.end(), kDiscManufacturer) != equipment.end();
+      if (ours)
+      {
+        throw Exception(ErrorKind::BadInput, "The " + what + " is a DISC output (" + kDiscManufacturer +
+                                               (info.derivationDescription.empty() ? std::string()
+                                                                                   : ": " + info.derivationDescription) +
+                                               "): outputs are never registered again");
+      }
+    }
   }
 
   DicomCase ReadDicomCase(const std::vector<std::string>& ctFiles, const std::vector<std::string>& cbctFiles,
@@ -26,6 +47,8 @@ namespace disc
     DicomCase input;
     input.ct = Named("CT series", [&] { return ReadCtSeries(ctFiles); });
     input.cbct = Named("CBCT series", [&] { return ReadCtSeries(cbctFiles); });
+    RefuseDiscOutput(input.ct.info, "CT series");
+    RefuseDiscOutput(input.cbct.info, "CBCT series");
     if (structureSetFile)
     {
       input.structureSet = Named("RTSTRUCT", [&] { return ReadRtStruct(*structureSetFile); });

@@ -6,6 +6,9 @@
 
 namespace disc
 {
+  // The Manufacturer of the plugin's outputs (their Contributing Equipment for derived images).
+  constexpr const char* kDiscManufacturer = "DISC-Orthanc";
+
   // Patient and General Study module values, copied into every object written for that study.
   struct PatientStudy
   {
@@ -41,6 +44,8 @@ namespace disc
     std::string stationName;
     std::string imageType;  // values joined by '\', e.g. "ORIGINAL\PRIMARY\AXIAL"
     int seriesNumber = 0;
+    std::string derivationDescription;              // of the first instance
+    std::vector<std::string> contributingManufacturers;  // its Contributing Equipment Sequence
     std::string sopClassUid;                   // of every instance
     std::vector<std::string> sopInstanceUids;  // in slice order: entry k is slice k of the volume
 

@@ -19,6 +19,21 @@ namespace disc
 {
   namespace
   {
+    // A slice's pixels as decoded by DCMTK (pointers into its dataset), checked.
+    struct PixelEncoding
+    {
+      long allocated = 0;
+      long stored = 0;
+      bool isSigned = false;
+      double slope = 1;
+      double intercept = 0;
+      const Uint16* words = nullptr;  // Bits Allocated 16
+      const Uint8* bytes = nullptr;   // Bits Allocated 8
+    };
+
+    // No CT or CBCT slice is larger; beyond it, a header alone would size the volume.
+    constexpr long kMaxSliceSide = 4096;
+
     struct Slice
     {
       std::string label;  // names the instance in errors
@@ -32,6 +47,7 @@ namespace disc
       double rowSpacing = 0;     // Pixel Spacing[0]: between rows
       double columnSpacing = 0;  // Pixel Spacing[1]: between columns
       double distance = 0;       // position along the slice normal
+      PixelEncoding pixels;
     };
 
     Vec3 Cross(const Vec3& a, const Vec3& b)
@@ -123,6 +139,12 @@ namespace disc
       if (slice.rows <= 0 || slice.columns <= 0)
       {
         throw Exception(ErrorKind::BadInput, slice.label + " has no pixels");
+      }
+      if (slice.rows > kMaxSliceSide || slice.columns > kMaxSliceSide)
+      {
+        throw Exception(ErrorKind::BadInput, slice.label + " has " + std::to_string(slice.columns) + " x " +
+                                                 std::to_string(slice.rows) + " pixels; at most " +
+                                                 std::to_string(kMaxSliceSide) + " per side are read");
       }
       return slice;
     }
@@ -222,8 +244,9 @@ namespace disc
       return (slices.back().distance - first.distance) / static_cast<double>(slices.size() - 1);
     }
 
-    // Decodes slice `k` into its plane of the image, in modality units.
-    void DecodePixels(Slice& slice, Image& image, int k)
+    // Decodes the pixel data of a slice (compressed transfer syntaxes included) and checks its
+    // encoding and length, so that the volume is allocated only for pixels that are there.
+    void PreparePixels(Slice& slice)
     {
       DcmDataset& data = *slice.file->getDataset();
       if (data.chooseRepresentation(EXS_LittleEndianExplicit, nullptr).bad() ||
@@ -239,48 +262,68 @@ namespace disc
       {
         throw Exception(ErrorKind::BadInput, slice.label + " is not a grey-scale image (" + photometric + ")");
       }
-      const long allocated = RequireInteger(data, DCM_BitsAllocated, slice.label);
-      const long stored = RequireInteger(data, DCM_BitsStored, slice.label);
+      PixelEncoding& pixels = slice.pixels;
+      pixels.allocated = RequireInteger(data, DCM_BitsAllocated, slice.label);
+      pixels.stored = RequireInteger(data, DCM_BitsStored, slice.label);
       const long highBit = RequireInteger(data, DCM_HighBit, slice.label);
-      const long representation = RequireInteger(data, DCM_PixelRepresentation, slice.label);
-      if ((allocated != 8 && allocated != 16) || stored < 1 || stored > allocated || highBit != stored - 1)
+      pixels.isSigned = RequireInteger(data, DCM_PixelRepresentation, slice.label) == 1;
+      if ((pixels.allocated != 8 && pixels.allocated != 16) || pixels.stored < 1 ||
+          pixels.stored > pixels.allocated || highBit != pixels.stored - 1)
       {
         throw Exception(ErrorKind::BadInput, slice.label + ": unsupported pixel encoding (Bits Allocated " +
-                                                 std::to_string(allocated) + ", Bits Stored " +
-                                                 std::to_string(stored) + ", High Bit " + std::to_string(highBit) + ")");
+                                                 std::to_string(pixels.allocated) + ", Bits Stored " +
+                                                 std::to_string(pixels.stored) + ", High Bit " +
+                                                 std::to_string(highBit) + ")");
       }
       const std::vector<double> slopes = GetDecimals(data, DCM_RescaleSlope);
       const std::vector<double> intercepts = GetDecimals(data, DCM_RescaleIntercept);
-      const double slope = slopes.empty() ? 1.0 : slopes[0];
-      const double intercept = intercepts.empty() ? 0.0 : intercepts[0];
+      pixels.slope = slopes.empty() ? 1.0 : slopes[0];
+      pixels.intercept = intercepts.empty() ? 0.0 : intercepts[0];
+      if (!std::isfinite(pixels.slope) || !std::isfinite(pixels.intercept) || pixels.slope == 0)
+      {
+        throw Exception(ErrorKind::BadInput, slice.label + ": Rescale Slope / Intercept are not finite numbers "
+                                                           "with a non-zero slope");
+      }
 
-      const size_t count = static_cast<size_t>(slice.rows) * static_cast<size_t>(slice.columns);
       unsigned long available = 0;
-      const Uint16* words = nullptr;
-      const Uint8* bytes = nullptr;
-      const OFCondition found = allocated == 16
-                                    ? data.findAndGetUint16Array(DCM_PixelData, words, &available)
-                                    : data.findAndGetUint8Array(DCM_PixelData, bytes, &available);
-      if (found.bad() || (words == nullptr && bytes == nullptr))
+      const OFCondition found = pixels.allocated == 16
+                                    ? data.findAndGetUint16Array(DCM_PixelData, pixels.words, &available)
+                                    : data.findAndGetUint8Array(DCM_PixelData, pixels.bytes, &available);
+      if (found.bad() || (pixels.words == nullptr && pixels.bytes == nullptr))
       {
         throw Exception(ErrorKind::BadInput, slice.label + " has no readable Pixel Data");
       }
-      if (available < count)
+      const unsigned long long needed =
+        static_cast<unsigned long long>(slice.rows) * static_cast<unsigned long long>(slice.columns);
+      if (available < needed)
       {
-        throw Exception(ErrorKind::BadInput, slice.label + ": Pixel Data is shorter than Rows x Columns");
+        throw Exception(ErrorKind::BadInput, slice.label + ": Pixel Data holds " + std::to_string(available) +
+                                                 " values where Rows x Columns (" + std::to_string(slice.rows) + " x " +
+                                                 std::to_string(slice.columns) + ") at " +
+                                                 std::to_string(pixels.allocated) + " bits need " +
+                                                 std::to_string(needed));
       }
-      const uint32_t mask = stored >= 32 ? 0xFFFFFFFFu : ((1u << stored) - 1u);
-      const uint32_t sign = 1u << (stored - 1);
+    }
+
+    // Converts the prepared pixels of a slice into plane `k` of the image, in modality units.
+    void ConvertPixels(Slice& slice, Image& image, int k)
+    {
+      const PixelEncoding& pixels = slice.pixels;
+      const size_t count = static_cast<size_t>(slice.rows) * static_cast<size_t>(slice.columns);
+      const uint32_t mask = (1u << pixels.stored) - 1u;
+      const uint32_t sign = 1u << (pixels.stored - 1);
       float* plane = image.voxels.data() + static_cast<size_t>(k) * count;
       for (size_t i = 0; i < count; i++)
       {
-        const uint32_t raw = (words != nullptr ? words[i] : bytes[i]) & mask;
-        const long value = (representation == 1 && (raw & sign)) ? static_cast<long>(raw) - (static_cast<long>(mask) + 1)
-                                                                   : static_cast<long>(raw);
-        plane[i] = static_cast<float>(slope * static_cast<double>(value) + intercept);
+        const uint32_t raw = (pixels.words != nullptr ? pixels.words[i] : pixels.bytes[i]) & mask;
+        const long value = (pixels.isSigned && (raw & sign)) ? static_cast<long>(raw) - (static_cast<long>(mask) + 1)
+                                                             : static_cast<long>(raw);
+        plane[i] = static_cast<float>(pixels.slope * static_cast<double>(value) + pixels.intercept);
       }
       // The decoded pixels are no longer needed; release them as we go.
-      data.findAndDeleteElement(DCM_PixelData);
+      slice.pixels.words = nullptr;
+      slice.pixels.bytes = nullptr;
+      slice.file->getDataset()->findAndDeleteElement(DCM_PixelData);
     }
 
     SeriesInfo DescribeSeries(const std::vector<Slice>& slices)
@@ -297,6 +340,15 @@ namespace disc
       info.imageType = GetString(first, DCM_ImageType);
       info.seriesNumber = std::atoi(GetString(first, DCM_SeriesNumber).c_str());
       info.sopClassUid = GetString(first, DCM_SOPClassUID);
+      info.derivationDescription = GetString(first, DCM_DerivationDescription);
+      DcmSequenceOfItems* equipment = nullptr;
+      if (first.findAndGetSequence(DCM_ContributingEquipmentSequence, equipment).good() && equipment != nullptr)
+      {
+        for (unsigned long i = 0; i < equipment->card(); i++)
+        {
+          info.contributingManufacturers.push_back(GetString(*equipment->getItem(i), DCM_Manufacturer));
+        }
+      }
       for (const auto& slice : slices)
       {
         info.sopInstanceUids.push_back(slice.sopInstanceUid);
@@ -346,13 +398,17 @@ namespace disc
       }
       geometry.Validate("CT series");
 
+      RegisterDecoders();
+      for (Slice& slice : slices)
+      {
+        PreparePixels(slice);
+      }
       CtSeries result;
       result.info = DescribeSeries(slices);
-      result.image = Image(geometry);
-      RegisterDecoders();
+      result.image = Image(geometry);  // sized only now that every slice has its pixels
       for (size_t k = 0; k < slices.size(); k++)
       {
-        DecodePixels(slices[k], result.image, static_cast<int>(k));
+        ConvertPixels(slices[k], result.image, static_cast<int>(k));
       }
       return result;
     }

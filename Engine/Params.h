@@ -36,6 +36,19 @@ namespace disc
     int histogramBins = 50;
   };
 
+  // Refusals of implausible pairs and results: a clear failure before anything is written.
+  struct PlausibilityParams
+  {
+    // The rigid stage may move the centre of the CBCT's field of view at most this far (mm) from
+    // the starting alignment it chose (the shared frame, or the grid centres or body centroids
+    // aligned when the frames are far apart): set-up corrections are millimetres to a few
+    // centimetres; beyond this the images are not of the same anatomy or the stage failed.
+    double maxRigidCorrectionMm = 100.0;
+    // Share of the CBCT's field of view that the rigidly placed CT must cover: below it the
+    // deformable stage would register a small part of the CBCT and the rest would be unknown.
+    double minimumOverlap = 0.5;
+  };
+
   struct RegistrationParams
   {
     Mode mode = Mode::Disc;
@@ -82,6 +95,7 @@ namespace disc
     double cbctPaddingValue = NAN;
 
     RigidParams rigid;
+    PlausibilityParams plausibility;
 
     // Throws disc::Exception(BadParameter) naming the first parameter out of range.
     void Validate() const;

@@ -25,6 +25,7 @@ add_library(disc_plugin_core STATIC
   AutomationEvents.cpp
   AutoTrigger.cpp
   JobOutcome.cpp
+  InputLimits.cpp
 )
 target_include_directories(disc_plugin_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(disc_plugin_core PUBLIC DISC_PLUGIN_VERSION="${PROJECT_VERSION}")

@@ -159,6 +159,7 @@ namespace disc
     reader.Bool(config.automaticProcessing, "AutomaticProcessing");
     reader.Int(config.concurrentJobs, "ConcurrentJobs", 1, 64);
     reader.Int(config.jobPriority, "JobPriority", -1000, 1000);
+    reader.Int(config.synchronousTimeoutSeconds, "SynchronousTimeout", 1, 3600);
 
     std::string device = ToString(config.parameters.device);
     reader.String(device, "Device");

@@ -46,6 +46,9 @@ namespace disc
     bool automaticProcessing = true;   // register each arriving CBCT against its planning CT
     int concurrentJobs = 1;
     int jobPriority = 0;
+    // A synchronous POST /disc/register waits at most this long, then answers 202 with the job
+    // to poll: a waiting request holds one of Orthanc's few HTTP threads and delays its stop.
+    int synchronousTimeoutSeconds = 60;
     CbctRules cbct;
     PlanningCtRules planningCt;
     OutputDescriptions outputs;

@@ -1,5 +1,7 @@
 #include "JobOutcome.h"
 
+#include <chrono>
+
 namespace disc
 {
   void JobOutcome::Succeed(const Json::Value& content)
@@ -27,10 +29,10 @@ namespace disc
     ended_.notify_all();
   }
 
-  void JobOutcome::Wait()
+  bool JobOutcome::WaitFor(double seconds)
   {
     std::unique_lock<std::mutex> lock(mutex_);
-    ended_.wait(lock, [this] { return done_; });
+    return ended_.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return done_; });
   }
 
   bool JobOutcome::Succeeded() const

@@ -18,10 +18,10 @@ namespace disc
     void Succeed(const Json::Value& content);
     void Fail(ErrorKind kind, const std::string& message);
 
-    // Waits until the job ended.
-    void Wait();
+    // Waits until the job ended or `seconds` passed; true when it ended.
+    bool WaitFor(double seconds);
 
-    // Valid once Wait returned.
+    // Valid once WaitFor returned true.
     bool Succeeded() const;
     ErrorKind Kind() const;
     const std::string& Message() const;

@@ -10,8 +10,10 @@
 
 namespace disc
 {
-  // A registration to run, checked: both series exist, are CT, belong to the same patient; the
-  // RTSTRUCT (if any) exists, belongs to the patient and references the CT.
+  // A registration to run, checked: the body is small and shallow (InputLimits.h), identifiers
+  // have Orthanc's form; both series exist, are CT, are not DISC outputs, belong to the same
+  // patient, and (unless forced) the CBCT rules take the CBCT for a CBCT and the CT for none;
+  // the RTSTRUCT (if any) exists, belongs to the patient and references the CT.
   struct RegistrationRequest
   {
     StoredSeries ct;
@@ -20,11 +22,12 @@ namespace disc
     RegistrationParams parameters;
     bool synchronous = false;
     int priority = 0;
+    bool force = false;  // "Force": true overrides the CBCT rules' view of the roles
   };
 
-  // Throws Exception(BadRequest) for malformed JSON and every check above. "RTSTRUCT" absent: the newest
-  // RTSTRUCT referencing the CT, and a 400 if there is none; "RTSTRUCT": null registers without
-  // structures.
+  // Throws Exception(BadRequest) for malformed JSON and every check above; messages quote at
+  // most ~100 characters of the input. "RTSTRUCT" absent: the newest RTSTRUCT referencing the
+  // CT, and a 400 if there is none; "RTSTRUCT": null registers without structures.
   RegistrationRequest ParseRegistrationRequest(const std::string& body, IDicomStore& store,
                                                const Configuration& config);
 

@@ -2,25 +2,64 @@
 
 #include "DiscPlugin.h"
 #include "HttpStatus.h"
+#include "InputLimits.h"
 #include "RegistrationJob.h"
 #include "backends/BackendFactory.h"
+
+#include <algorithm>
 
 
 namespace disc
 {
   namespace
   {
-    // Waits for a submitted job the way Orthanc's own synchronous routes do, and answers its
-    // content, or its failure with the status its error kind maps to.
-    void AnswerWhenFinished(OrthancPluginRestOutput* output, const DiscPlugin::Submitted& job)
+    Json::Value JobReference(const std::string& jobId)
     {
-      job.outcome->Wait();
+      Json::Value answer(Json::objectValue);
+      answer["ID"] = jobId;
+      answer["Path"] = "/jobs/" + jobId;
+      return answer;
+    }
+
+    // Waits for a submitted job at most `seconds` and answers its content, or its failure with
+    // the status its error kind maps to; a job still running is answered 202 Accepted with the
+    // job to poll, so that no HTTP thread is held longer (the job goes on).
+    void AnswerWhenFinished(OrthancPluginRestOutput* output, const DiscPlugin::Submitted& job, int seconds)
+    {
+      if (!job.outcome->WaitFor(seconds))
+      {
+        Json::Value answer = JobReference(job.jobId);
+        answer["State"] = "Running";
+        answer["Message"] = "The job is still running after the " + std::to_string(seconds) +
+                            " s of DISC.SynchronousTimeout; poll its Path";
+        AnswerJson(output, answer, 202);
+        return;
+      }
       if (job.outcome->Succeeded())
       {
         AnswerJson(output, job.outcome->Content());
         return;
       }
       AnswerError(output, HttpStatusOf(job.outcome->Kind()), "Job " + job.jobId + " failed: " + job.outcome->Message());
+    }
+
+    // ?patient= takes an Orthanc identifier or a DICOM PatientID (LO: at most 64 characters,
+    // no control characters or backslash); ?cbct= an Orthanc identifier. Empty: no filter.
+    void CheckListingFilters(const std::string& patient, const std::string& cbct)
+    {
+      const bool patientIdValue = patient.size() <= 64 && std::all_of(patient.begin(), patient.end(), [](char c) {
+        return static_cast<unsigned char>(c) >= 0x20 && c != '\\' && c != 0x7f;
+      });
+      if (!patient.empty() && !IsOrthancId(patient) && !patientIdValue)
+      {
+        throw Exception(ErrorKind::BadRequest, "?patient= must be an Orthanc identifier or a DICOM PatientID (at most 64 "
+                                               "characters, no control characters or backslash), not \"" +
+                                                 Excerpt(patient) + "\"");
+      }
+      if (!cbct.empty())
+      {
+        RequireOrthancId(cbct, "?cbct=");
+      }
     }
 
     Json::Value QueueStatus()
@@ -50,19 +89,18 @@ namespace disc
     const DiscPlugin::Submitted job = plugin.Submit(registration, false);
     if (registration.synchronous)
     {
-      AnswerWhenFinished(request.output, job);
+      AnswerWhenFinished(request.output, job, plugin.GetConfiguration().synchronousTimeoutSeconds);
       return;
     }
-    Json::Value answer(Json::objectValue);
-    answer["ID"] = job.jobId;
-    answer["Path"] = "/jobs/" + job.jobId;
-    AnswerJson(request.output, answer);
+    AnswerJson(request.output, JobReference(job.jobId));
   }
 
   void GetRegistrations(const RestRequest& request)
   {
-    AnswerJson(request.output, GetPlugin().GetRegistry().List(request.GetArgument("patient"),
-                                                              request.GetArgument("cbct")));
+    const std::string patient = request.GetArgument("patient");
+    const std::string cbct = request.GetArgument("cbct");
+    CheckListingFilters(patient, cbct);
+    AnswerJson(request.output, GetPlugin().GetRegistry().List(patient, cbct));
   }
 
   void GetStatus(const RestRequest& request)
@@ -102,9 +140,10 @@ namespace disc
   {
     const std::string id = request.Group(0);
     Json::Value series;
-    if (!RestGetJsonIfExists(series, "/series/" + id))
+    // An identifier of another form names no series (and is never spliced into a REST path).
+    if (!IsOrthancId(id) || !RestGetJsonIfExists(series, "/series/" + id))
     {
-      throw Exception(ErrorKind::NotFound, "Unknown series: " + id);
+      throw Exception(ErrorKind::NotFound, "Unknown series: " + Excerpt(id));
     }
     AnswerJson(request.output, GetPlugin().GetRegistry().ForSeries(id));
   }

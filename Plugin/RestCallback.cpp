@@ -29,10 +29,16 @@ namespace disc
     return std::string();
   }
 
-  void AnswerJson(OrthancPluginRestOutput* output, const Json::Value& value)
+  void AnswerJson(OrthancPluginRestOutput* output, const Json::Value& value, uint16_t status)
   {
     const std::string text = WriteJson(value);
-    OrthancPluginAnswerBuffer(GetOrthancContext(), output, text.data(), text.size(), "application/json");
+    if (status == 200)
+    {
+      OrthancPluginAnswerBuffer(GetOrthancContext(), output, text.data(), text.size(), "application/json");
+      return;
+    }
+    OrthancPluginSetHttpHeader(GetOrthancContext(), output, "Content-Type", "application/json");
+    OrthancPluginSendHttpStatus(GetOrthancContext(), output, status, text.data(), text.size());
   }
 
   void AnswerError(OrthancPluginRestOutput* output, uint16_t status, const std::string& message)

@@ -25,7 +25,8 @@ namespace disc
     std::string GetArgument(const std::string& key) const;  // "" when absent
   };
 
-  void AnswerJson(OrthancPluginRestOutput* output, const Json::Value& value);
+  // `status` other than 200 (e.g. 202 Accepted) goes through OrthancPluginSendHttpStatus.
+  void AnswerJson(OrthancPluginRestOutput* output, const Json::Value& value, uint16_t status = 200);
   void AnswerError(OrthancPluginRestOutput* output, uint16_t status, const std::string& message);
 
   using RestHandler = void (*)(const RestRequest& request);

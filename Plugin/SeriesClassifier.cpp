@@ -1,21 +1,54 @@
 #include "SeriesClassifier.h"
 
+#include "InputLimits.h"
+
 #include <algorithm>
 
 namespace disc
 {
-  const char* const kOwnManufacturer = "DISC-Orthanc";
+  const char* const kOwnManufacturer = kDiscManufacturer;
 
   bool IsCbct(const StoredSeries& series, const CbctRules& rules)
   {
+    return !CbctEvidence(series, rules).empty();
+  }
+
+  std::string CbctEvidence(const StoredSeries& series, const CbctRules& rules)
+  {
     if (series.modality != "CT")
     {
-      return false;
+      return std::string();
     }
-    return rules.seriesDescription.Matches(series.seriesDescription) ||
-           rules.manufacturer.Matches(series.manufacturer) ||
-           rules.stationName.Matches(series.stationName) ||
-           rules.imageType.Matches(series.imageType);
+    const std::pair<const char*, std::pair<const Pattern*, const std::string*>> attributes[] = {
+      {"SeriesDescription", {&rules.seriesDescription, &series.seriesDescription}},
+      {"Manufacturer", {&rules.manufacturer, &series.manufacturer}},
+      {"StationName", {&rules.stationName, &series.stationName}},
+      {"ImageType", {&rules.imageType, &series.imageType}}};
+    for (const auto& [name, rule] : attributes)
+    {
+      if (rule.first->Matches(*rule.second))
+      {
+        return std::string(name) + " \"" + Excerpt(*rule.second) + "\"";
+      }
+    }
+    return std::string();
+  }
+
+  std::string DiscOutputEvidence(const StoredSeries& series, const OutputDescriptions& outputs)
+  {
+    if (series.imageType.find("DERIVED") == std::string::npos)
+    {
+      return std::string();
+    }
+    if (series.manufacturer.find(kOwnManufacturer) != std::string::npos)
+    {
+      return std::string("a derived image of manufacturer ") + kOwnManufacturer;
+    }
+    if (!outputs.correctedCbct.empty() && series.seriesDescription.rfind(outputs.correctedCbct, 0) == 0)
+    {
+      return "a derived image described \"" + Excerpt(series.seriesDescription) + "\"";
+    }
+    return std::string();
   }
 
   bool IsOwnOutput(const StoredSeries& series, const OutputPredicate& isRecordedOutput)

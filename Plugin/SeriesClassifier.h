@@ -16,6 +16,15 @@ namespace disc
   // True for a CT-modality series that one of the CBCT rules matches.
   bool IsCbct(const StoredSeries& series, const CbctRules& rules);
 
+  // Which CBCT rule matches a CT-modality series, for messages: "SeriesDescription \"CBCT 1\"";
+  // empty when none does (IsCbct is false).
+  std::string CbctEvidence(const StoredSeries& series, const CbctRules& rules);
+
+  // Why the series is a DISC output by its own attributes (so that it holds after a restart
+  // and for outputs of another DISC server): our manufacturer on a derived image, or a derived
+  // image described with the corrected CBCT's prefix; empty when it is not one.
+  std::string DiscOutputEvidence(const StoredSeries& series, const OutputDescriptions& outputs);
+
   // Our own outputs: `isRecordedOutput` knows the series the plugin uploaded; a DERIVED series
   // with our manufacturer catches corrected CBCTs the registry does not know (an older database,
   // another DISC server).

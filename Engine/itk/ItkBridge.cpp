@@ -1,6 +1,7 @@
 #include "ItkBridge.h"
 
 #include <algorithm>
+#include <regex>
 
 namespace disc
 {
@@ -130,7 +131,10 @@ namespace disc
 
   std::string OneLine(const std::string& text)
   {
-    std::string line = text;
+    // ITK names objects by their heap address ("MattesMutualInformation...(0x55d0c3a8e2f0)"):
+    // meaningless to a user and a gift to an attacker.
+    static const std::regex address("\\s*\\(?0x[0-9a-fA-F]+\\)?");
+    std::string line = std::regex_replace(text, address, "");
     std::replace(line.begin(), line.end(), '\n', ' ');
     while (!line.empty() && line.back() == ' ')
     {

@@ -27,6 +27,6 @@ namespace disc
   Mask FromItk(const ItkMask& mask);
   DisplacementField FromItkLps(const ItkField& field);
 
-  // An ITK exception's description on one line, for disc::Exception messages.
+  // An ITK exception's description on one line and without heap addresses, for messages.
   std::string OneLine(const std::string& text);
 }

@@ -6,21 +6,20 @@
 #include "IndexBox.h"
 #include "MaskErosion.h"
 #include "Resampling.h"
+#include "RigidPlausibility.h"
 #include "StructurePropagation.h"
 #include "backends/BackendFactory.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <sstream>
 
 namespace disc
 {
   namespace
   {
-    // Below this share of the CBCT field of view covered by the CT, the pair is refused.
-    constexpr double kMinimumOverlap = 0.01;
-
     // A CBCT is least reliable near the edge of its field of view (truncation bands of
     // thousands of HU, shading): the rigid metric looks only this far (mm) inside it, in-plane
     // and along the slices, unless that leaves less than kMinimumRigidShare of the field of view.
@@ -96,10 +95,30 @@ namespace disc
       return std::chrono::duration<double>(Clock::now() - start).count();
     }
 
-    RigidResult AlignRigidly(const Image& ct, const Image& cbct, const Mask& fov, const RigidParams& params,
+    std::string Mm(double value)
+    {
+      std::ostringstream text;
+      text << std::fixed << std::setprecision(1) << value << " mm";
+      return text.str();
+    }
+
+    // A flat image has no field of view and nothing to register: said so, rather than letting
+    // it look like two volumes that do not overlap.
+    void RefuseFlat(const Image& image, const char* what)
+    {
+      const auto [low, high] = std::minmax_element(image.voxels.begin(), image.voxels.end());
+      if (*low == *high)
+      {
+        std::ostringstream line;
+        line << "the " << what << " is flat: every voxel is " << *low << ", there is nothing to register";
+        throw Exception(ErrorKind::BadInput, line.str());
+      }
+    }
+
+    RigidResult AlignRigidly(const Image& ct, const Image& cbct, const Mask& fov, const RegistrationParams& params,
                              const RunContext& context)
     {
-      if (!params.enabled)
+      if (!params.rigid.enabled)
       {
         RigidResult identity;
         identity.initialization = "disabled";
@@ -107,13 +126,31 @@ namespace disc
         return identity;
       }
       const Mask metricMask = RigidMetricMask(fov);
-      return RegisterRigid(cbct, &metricMask, ct, params, context);
+      RigidResult rigid = RegisterRigid(cbct, &metricMask, ct, params.rigid, context);
+      const RigidCorrection correction = MeasureRigidCorrection(rigid, ct, cbct, metricMask);
+      std::ostringstream line;
+      line << "rigid start " << rigid.initialization << " (translation " << correction.startTranslation[0] << ", "
+           << correction.startTranslation[1] << ", " << correction.startTranslation[2]
+           << " mm), correction at the field-of-view centre " << Mm(correction.distanceMm);
+      context.Log(rigid.initialization == "identity" ? LogLevel::Info : LogLevel::Warning,
+                  line.str() + (rigid.initialization == "identity" ? "" : "; the frames were aligned by the images' "
+                                                                          "positions, not their coordinates"));
+      if (correction.distanceMm > params.plausibility.maxRigidCorrectionMm)
+      {
+        throw Exception(ErrorKind::BadInput,
+                        "implausible rigid result: it moves the centre of the CBCT's field of view " +
+                          Mm(correction.distanceMm) + " from its start (" + rigid.initialization +
+                          "), more than Plausibility.MaxRigidCorrection (" +
+                          Mm(params.plausibility.maxRigidCorrectionMm) +
+                          "): are CT and CBCT of the same patient and region?");
+      }
+      return rigid;
     }
 
     // Valid = the CBCT's field of view where the rigidly placed CT has data; refused when the
-    // two hardly overlap.
+    // CT covers less than `minimumOverlap` of it.
     Mask ValidMask(const Mask& fov, const Geometry& ct, const Geometry& cbct, const RigidTransform& rigid,
-                   const RunContext& context)
+                   double minimumOverlap, const RunContext& context)
     {
       const Mask coverage = CoverageMask(ct, cbct, rigid);
       Mask valid(cbct, 0);
@@ -127,9 +164,14 @@ namespace disc
       std::ostringstream line;
       line << "the CT covers " << 100.0 * overlap << "% of the CBCT field of view (" << validCount << " voxels)";
       context.Log(LogLevel::Info, line.str());
-      if (overlap < kMinimumOverlap)
+      if (validCount == 0 || overlap < minimumOverlap)
       {
-        throw Exception(ErrorKind::BadInput, "the CT and the CBCT do not overlap (" + line.str() + ")");
+        std::ostringstream limit;
+        limit << 100.0 * minimumOverlap << "%";
+        throw Exception(ErrorKind::BadInput,
+                        (validCount == 0 ? "the CT and the CBCT do not overlap (" : "the CT and the CBCT hardly overlap (") +
+                          line.str() + " after the rigid stage, less than Plausibility.MinimumOverlap " + limit.str() +
+                          ")");
       }
       return valid;
     }
@@ -190,15 +232,24 @@ namespace disc
       throw Exception(ErrorKind::BadInput, "the voxel count of an image does not match its size");
     }
 
+    RefuseFlat(ct, "CT");
+    RefuseFlat(cbct, "CBCT");
+
     CaseResult result;
     const Mask fov = EstimateCbctFieldOfView(cbct, input.params.cbctPaddingValue);
-    result.rigid = AlignRigidly(ct, cbct, fov, input.params.rigid, context);
+    if (CountSet(fov) == 0)
+    {
+      throw Exception(ErrorKind::BadInput, "the CBCT has no field of view: every voxel connected to the slice "
+                                           "border equals its padding value (CbctPaddingValue)");
+    }
+    result.rigid = AlignRigidly(ct, cbct, fov, input.params, context);
     result.seconds.Add(Stage::Rigid, result.rigid.seconds);
 
     context.Report(Stage::Resample, 0);
     Clock::time_point step = Clock::now();
     const Image moving = ResampleRigid(ct, cbct.geometry, result.rigid.transform);
-    result.valid = ValidMask(fov, ct.geometry, cbct.geometry, result.rigid.transform, context);
+    result.valid = ValidMask(fov, ct.geometry, cbct.geometry, result.rigid.transform,
+                             input.params.plausibility.minimumOverlap, context);
     result.seconds.Add(Stage::Resample, SecondsSince(step));
 
     context.Report(Stage::Deformable, 0, input.params.levels - 1, 0);

@@ -51,8 +51,10 @@ namespace disc
     DisplacementField CompositeField() const;
   };
 
-  // Throws Exception: BadParameter when input.params.Validate() does, BadInput for unusable
-  // geometry or when CT and CBCT do not overlap, Device when the requested back end cannot run,
-  // Cancelled once the context's flag is raised.
+  // Throws Exception: BadParameter when input.params.Validate() does; BadInput for unusable
+  // geometry, a flat image, a CBCT without field of view, an implausible rigid result (beyond
+  // Plausibility.MaxRigidCorrection, RigidPlausibility.h) or a CT covering less than
+  // Plausibility.MinimumOverlap of the CBCT's field of view; Device when the requested back end
+  // cannot run; Cancelled once the context's flag is raised.
   CaseResult RegisterCase(const CaseInput& input, const RunContext& context);
 }
