@@ -19,7 +19,8 @@ namespace disc
   };
 
   // Throws Exception(BadInput) naming the unusable object ("The CBCT series cannot be used:
-  // ..."), when CT or CBCT is a DISC output (by its Manufacturer or Contributing Equipment) and
+  // ..."), when CT or CBCT is a DISC output (by its Manufacturer or Contributing Equipment), when
+  // CT and CBCT share a frame of reference but their volumes have no point in common, and
   // when the RTSTRUCT is not in the CT's frame of reference.
   DicomCase ReadDicomCase(const std::vector<std::string>& ctFiles, const std::vector<std::string>& cbctFiles,
                           const std::optional<std::string>& structureSetFile);

@@ -46,6 +46,7 @@ namespace disc
       Json::CharReaderBuilder builder;
       builder["strictRoot"] = true;
       builder["rejectDupKeys"] = true;
+      builder["failIfExtra"] = true;
       builder["stackLimit"] = kMaxJsonDepth + 1;  // a second guard behind CheckJsonBounds
       std::unique_ptr<Json::CharReader> reader(builder.newCharReader());
       Json::Value root;

@@ -95,6 +95,13 @@ namespace disc
       return std::chrono::duration<double>(Clock::now() - start).count();
     }
 
+    std::string Number(double value)
+    {
+      std::ostringstream text;
+      text << value;
+      return text.str();
+    }
+
     std::string Mm(double value)
     {
       std::ostringstream text;
@@ -141,8 +148,8 @@ namespace disc
                         "implausible rigid result: it moves the centre of the CBCT's field of view " +
                           Mm(correction.distanceMm) + " from its start (" + rigid.initialization +
                           "), more than Plausibility.MaxRigidCorrection (" +
-                          Mm(params.plausibility.maxRigidCorrectionMm) +
-                          "): are CT and CBCT of the same patient and region?");
+                          Number(params.plausibility.maxRigidCorrectionMm) +
+                          " mm): are CT and CBCT of the same patient and region?");
       }
       return rigid;
     }

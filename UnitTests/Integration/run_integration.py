@@ -25,6 +25,7 @@ import time
 import urllib.error
 import urllib.request
 
+import inputs_checks
 import outputs_checks
 
 HTTP_PORT = int(os.environ.get("DISC_TEST_HTTP_PORT", "18042"))
@@ -272,7 +273,7 @@ def test_rest(content):
     check(len(listing) == 3, "three registrations listed")
     check([r["Time"] for r in listing] == sorted([r["Time"] for r in listing], reverse=True), "newest first")
     check(len(get("/disc/registrations?cbct=" + content["CBCT"])) == 3, "filter by CBCT")
-    check(len(get("/disc/registrations?cbct=nothing")) == 0, "filter by an unknown CBCT")
+    check(len(get("/disc/registrations?cbct=" + inputs_checks.UNKNOWN_ID)) == 0, "filter by an unknown CBCT")
     check(len(get("/disc/registrations?patient=DISC-TEST-1")) == 3, "filter by PatientID")
     check(len(get("/series/%s/disc" % content["CBCT"])) == 3, "GET /series/{cbct}/disc")
     check(len(get("/series/%s/disc" % content["CorrectedCBCT"])) == 1, "GET /series/{output}/disc")
@@ -294,11 +295,11 @@ def test_bad_requests(case, content):
     cases = [
         (b"{not json", "not valid JSON"),
         ({"CBCT": content["CBCT"]}, "Missing \"CT\""),
-        ({"CT": "0000", "CBCT": content["CBCT"]}, "Unknown CT series"),
+        ({"CT": inputs_checks.UNKNOWN_ID, "CBCT": content["CBCT"]}, "Unknown CT series"),
         ({"CT": rtstruct_series, "CBCT": content["CBCT"]}, "is not a CT"),
         ({"CT": other_series, "CBCT": content["CBCT"], "RTSTRUCT": None}, "different patients"),
-        ({"CT": content["CorrectedCBCT"], "CBCT": content["CBCT"]}, "Missing RTSTRUCT"),
-        ({"CT": content["CT"], "CBCT": content["CBCT"], "RTSTRUCT": "0000"}, "Missing RTSTRUCT"),
+        ({"CT": content["CorrectedCBCT"], "CBCT": content["CBCT"]}, "is a DISC output"),
+        ({"CT": content["CT"], "CBCT": content["CBCT"], "RTSTRUCT": inputs_checks.UNKNOWN_ID}, "Missing RTSTRUCT"),
         ({"CT": content["CT"], "CBCT": content["CBCT"], "Parameters": {"Levls": 2}}, "Parameters.Levls"),
     ]
     for body, expected in cases:
@@ -315,7 +316,9 @@ def test_unusable_series(case, content):
     time.sleep(3)  # let it become stable: the automatic path must ignore it (not a CBCT)
     jobs_before = len(disc_jobs())
     count = instance_count()
-    status, answer = request("POST", "/disc/register", {"CT": content["CT"], "CBCT": broken[0]["ParentSeries"]})
+    # Not a CBCT by the rules ("Incomplete scan" by "Acme"): forced, so that its job reads it.
+    status, answer = request("POST", "/disc/register", {"CT": content["CT"], "CBCT": broken[0]["ParentSeries"],
+                                                        "Force": True})
     check(status == 200, "the request itself is well-formed")
     job = wait_job(answer["ID"])
     error = job["Content"].get("Error", "")
@@ -325,7 +328,7 @@ def test_unusable_series(case, content):
     check(instance_count() == count, "no instance was written")
     check(len(disc_jobs()) == jobs_before + 1, "no automatic job for the non-CBCT series")
     status, answer = request("POST", "/disc/register", {"CT": content["CT"], "CBCT": broken[0]["ParentSeries"],
-                                                        "Synchronous": True})
+                                                        "Synchronous": True, "Force": True})
     check(status == 400 and "CBCT series" in answer.get("Message", ""),
           "synchronous request on it answers 400 with the reason (%d)" % status)
     check(instance_count() == count, "still no instance written")
@@ -407,6 +410,7 @@ def main():
         stop_orthanc(peer)
     check(process.returncode == 0, "Orthanc stopped cleanly in %.1f s (exit code %s)"
           % (time.time() - stopping, process.returncode))
+    inputs_checks.run(api, case, work, plugin, HTTP_PORT + 4, DICOM_PORT + 4)
 
     with open(log) as f:
         crashes = [l for l in f if re.search(r"Segmentation|terminate called|Aborted", l)]
