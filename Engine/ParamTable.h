@@ -93,8 +93,8 @@ namespace disc
     visit(ParamKey{"Rigid.HistogramBins", "--rigid-bins", "N", "Mattes MI histogram bins"}, p.rigid.histogramBins,
           Range::Between(8, 512));
     visit(ParamKey{"Plausibility.MaxRigidCorrection", "--max-rigid-correction", "MM",
-                   "refuse a rigid result that moves the CBCT's field-of-view centre farther from the rigid "
-                   "stage's start (shared frame, or centres aligned when the frames are far apart), mm"},
+                   "refuse a rigid result that moves the CBCT's field-of-view centre farther from where the "
+                   "coordinates put it (the shared frame, or on the CT's centre when frames are far apart), mm"},
           p.plausibility.maxRigidCorrectionMm, Range::Above(0));
     visit(ParamKey{"Plausibility.MinimumOverlap", "--min-overlap", "F",
                    "refuse a pair where the rigidly placed CT covers less of the CBCT's field of view"},

@@ -40,9 +40,10 @@ namespace disc
   struct PlausibilityParams
   {
     // The rigid stage may move the centre of the CBCT's field of view at most this far (mm) from
-    // the starting alignment it chose (the shared frame, or the grid centres or body centroids
-    // aligned when the frames are far apart): set-up corrections are millimetres to a few
-    // centimetres; beyond this the images are not of the same anatomy or the stage failed.
+    // where the coordinates put it: the shared frame, or the CT's grid centre when the frames
+    // are far apart, whichever is nearer (RigidPlausibility.h). Set-up corrections are
+    // millimetres to a few centimetres; beyond this the images are not of the same anatomy or
+    // the stage failed.
     double maxRigidCorrectionMm = 100.0;
     // Share of the CBCT's field of view that the rigidly placed CT must cover: below it the
     // deformable stage would register a small part of the CBCT and the rest would be unknown.

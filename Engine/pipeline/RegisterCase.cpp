@@ -109,8 +109,8 @@ namespace disc
       return text.str();
     }
 
-    // A flat image has no field of view and nothing to register: said so, rather than letting
-    // it look like two volumes that do not overlap.
+    // A flat image has nothing to register (and a flat CBCT no field of view, every voxel
+    // being padding): said so, rather than letting it look like two volumes that do not overlap.
     void RefuseFlat(const Image& image, const char* what)
     {
       const auto [low, high] = std::minmax_element(image.voxels.begin(), image.voxels.end());
@@ -136,18 +136,19 @@ namespace disc
       RigidResult rigid = RegisterRigid(cbct, &metricMask, ct, params.rigid, context);
       const RigidCorrection correction = MeasureRigidCorrection(rigid, ct, cbct, metricMask);
       std::ostringstream line;
-      line << "rigid start " << rigid.initialization << " (translation " << correction.startTranslation[0] << ", "
-           << correction.startTranslation[1] << ", " << correction.startTranslation[2]
-           << " mm), correction at the field-of-view centre " << Mm(correction.distanceMm);
-      context.Log(rigid.initialization == "identity" ? LogLevel::Info : LogLevel::Warning,
-                  line.str() + (rigid.initialization == "identity" ? "" : "; the frames were aligned by the images' "
-                                                                          "positions, not their coordinates"));
+      line << "rigid correction at the field-of-view centre " << Mm(correction.distanceMm) << " from the "
+           << (correction.reference == "identity" ? "shared frame" : "aligned grid centres") << " (start translation "
+           << correction.startTranslation[0] << ", " << correction.startTranslation[1] << ", "
+           << correction.startTranslation[2] << " mm)";
+      // Frames far apart are aligned by where the images are, not by their coordinates: worth a look.
+      context.Log(correction.reference == "identity" ? LogLevel::Info : LogLevel::Warning, line.str());
       if (correction.distanceMm > params.plausibility.maxRigidCorrectionMm)
       {
         throw Exception(ErrorKind::BadInput,
                         "implausible rigid result: it moves the centre of the CBCT's field of view " +
-                          Mm(correction.distanceMm) + " from its start (" + rigid.initialization +
-                          "), more than Plausibility.MaxRigidCorrection (" +
+                          Mm(correction.distanceMm) + " from the " +
+                          (correction.reference == "identity" ? "shared frame" : "aligned grid centres") +
+                          ", more than Plausibility.MaxRigidCorrection (" +
                           Number(params.plausibility.maxRigidCorrectionMm) +
                           " mm): are CT and CBCT of the same patient and region?");
       }
@@ -244,11 +245,6 @@ namespace disc
 
     CaseResult result;
     const Mask fov = EstimateCbctFieldOfView(cbct, input.params.cbctPaddingValue);
-    if (CountSet(fov) == 0)
-    {
-      throw Exception(ErrorKind::BadInput, "the CBCT has no field of view: every voxel connected to the slice "
-                                           "border equals its padding value (CbctPaddingValue)");
-    }
     result.rigid = AlignRigidly(ct, cbct, fov, input.params, context);
     result.seconds.Add(Stage::Rigid, result.rigid.seconds);
 

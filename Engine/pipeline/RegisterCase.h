@@ -52,7 +52,7 @@ namespace disc
   };
 
   // Throws Exception: BadParameter when input.params.Validate() does; BadInput for unusable
-  // geometry, a flat image, a CBCT without field of view, an implausible rigid result (beyond
+  // geometry, a flat image, an implausible rigid result (beyond
   // Plausibility.MaxRigidCorrection, RigidPlausibility.h) or a CT covering less than
   // Plausibility.MinimumOverlap of the CBCT's field of view; Device when the requested back end
   // cannot run; Cancelled once the context's flag is raised.
