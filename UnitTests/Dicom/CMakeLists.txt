@@ -12,6 +12,7 @@ add_executable(disc-dicom-tests
   RegistrationObjectTests.cpp
   RtStructTests.cpp
   DicomCaseTests.cpp
+  InputHardeningTests.cpp
 )
 target_include_directories(disc-dicom-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(disc-dicom-tests PRIVATE disc_dicom disc_json disc_synthetic_study DCMTK::dcmdata DCMTK::dcmjpls GTest::gtest_main)

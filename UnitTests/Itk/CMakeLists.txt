@@ -7,6 +7,7 @@ add_executable(disc-itk-tests
   ItkImageIoTests.cpp
   RigidRegistrationTests.cpp
   ResamplingTests.cpp
+  ItkMessagesTests.cpp
 )
 # ItkImageIoTests reads a written field back with ITK itself, independently of ItkImageIo.
 find_package(ITK REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIOMeta)

@@ -11,6 +11,8 @@ add_executable(disc-plugin-tests
   RegistrationRequestTests.cpp
   ResultRegistryTests.cpp
   AutoTriggerTests.cpp
+  JobOutcomeTests.cpp
+  RequestFuzzTests.cpp
 )
 target_include_directories(disc-plugin-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(disc-plugin-tests PRIVATE disc_plugin_core disc_synthetic_study disc_test_support GTest::gtest_main)

@@ -50,6 +50,7 @@ namespace disc
   {
     const Configuration config = ParseConfiguration(JsonText(R"({
       "Enable": true, "AutomaticProcessing": false, "ConcurrentJobs": 3, "JobPriority": 5, "Device": "cpu",
+      "SynchronousTimeout": 7,
       "CbctRules": {"SeriesDescription": "^daily", "Manufacturer": "", "StationName": "LINAC1", "ImageType": "CONE"},
       "PlanningCtRules": {"SeriesDescription": "plan", "PreferStructureSetReference": false},
       "OutputSeriesDescriptions": {"Registration": "REG", "CorrectedCBCT": "CBCTc", "RTSTRUCT": "RS"},
@@ -59,8 +60,12 @@ namespace disc
                      "IntensityDifferenceThreshold": 3.5, "PatchRadius": [2, 2, 1], "FillRadius": 2, "FillH": 80, "HU0": 120, "HU0Floor": 10,
                      "AMin": 0.4, "AMax": 1.8, "AMinFactor": 0.4, "AMaxFactor": 1.6, "CbctPaddingValue": -1000,
                      "Rigid": {"Enabled": false, "Levels": 2, "IterationsPerLevel": 50, "SamplingFraction": 0.1,
-                               "HistogramBins": 32}}
+                               "HistogramBins": 32},
+                     "Plausibility": {"MaxRigidCorrection": 50, "MinimumOverlap": 0.25}}
     })"));
+    EXPECT_EQ(7, config.synchronousTimeoutSeconds);
+    EXPECT_DOUBLE_EQ(50, config.parameters.plausibility.maxRigidCorrectionMm);
+    EXPECT_DOUBLE_EQ(0.25, config.parameters.plausibility.minimumOverlap);
     EXPECT_FALSE(config.automaticProcessing);
     EXPECT_EQ(3, config.concurrentJobs);
     EXPECT_EQ(5, config.jobPriority);
@@ -114,6 +119,8 @@ namespace disc
     EXPECT_NE(std::string::npos, ErrorOf(R"({"RegGridSpacing": -1})").find("DISC.RegGridSpacing"));
     EXPECT_NE(std::string::npos, ErrorOf(R"({"RegGridSpacing": "3"})").find("DISC.RegGridSpacing"));
     EXPECT_NE(std::string::npos, ErrorOf(R"({"ForwardTo": 1})").find("DISC.ForwardTo"));
+    EXPECT_NE(std::string::npos, ErrorOf(R"({"SynchronousTimeout": 0})").find("DISC.SynchronousTimeout"));
+    EXPECT_NE(std::string::npos, ErrorOf(R"({"SynchronousTimeout": 1e6})").find("DISC.SynchronousTimeout"));
   }
 
   TEST(Configuration, EngineValidationIsReportedWithTheKey)

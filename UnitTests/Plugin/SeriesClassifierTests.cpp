@@ -108,4 +108,27 @@ namespace disc
     const auto others = store.ListPatientSeries("p2");
     EXPECT_EQ(nullptr, ChoosePlanningCt(cbct, others, {}, DefaultConfiguration(), ours).ct);
   }
+
+  TEST(SeriesClassifier, EvidenceNamesTheMatchingRule)
+  {
+    const CbctRules rules = DefaultConfiguration().cbct;
+    EXPECT_EQ("SeriesDescription \"CBCT Pelvis\"", CbctEvidence(Series("CT", "CBCT Pelvis", "Philips"), rules));
+    EXPECT_EQ("StationName \"OBI_ROOM3\"", CbctEvidence(Series("CT", "", "", "OBI_ROOM3"), rules));
+    EXPECT_EQ("", CbctEvidence(Series("CT", "Planning", "Philips", "CTSIM1"), rules));
+    EXPECT_EQ("", CbctEvidence(Series("MR", "CBCT", "Varian"), rules));
+    const std::string long_(5000, 'x');
+    EXPECT_LT(CbctEvidence(Series("CT", "CBCT " + long_, ""), rules).size(), 200u);
+  }
+
+  TEST(SeriesClassifier, DiscOutputsByTheirOwnAttributes)
+  {
+    const OutputDescriptions outputs;
+    const std::string derived = "DERIVED\\SECONDARY\\AXIAL";
+    // The corrected CBCT keeps its source's Manufacturer: its description and Image Type tell.
+    EXPECT_NE("", DiscOutputEvidence(Series("CT", "DISC corrected CBCT of CBCT fx1 (series 2)", "Varian", "", derived),
+                                     outputs));
+    EXPECT_NE("", DiscOutputEvidence(Series("CT", "anything", kOwnManufacturer, "", derived), outputs));
+    EXPECT_EQ("", DiscOutputEvidence(Series("CT", "DISC corrected CBCT of CBCT fx1", "Varian"), outputs));  // ORIGINAL
+    EXPECT_EQ("", DiscOutputEvidence(Series("CT", "MPR of CBCT", "Varian", "", derived), outputs));
+  }
 }
