@@ -53,6 +53,7 @@ namespace disc
       std::string errors;
       if (!reader->parse(body.data(), body.data() + body.size(), &root, &errors))
       {
+        std::replace(errors.begin(), errors.end(), '\n', ' ');  // jsoncpp's lines, as one
         throw Exception(ErrorKind::BadRequest, "The body is not valid JSON: " + Excerpt(errors));
       }
       if (!root.isObject())

@@ -50,7 +50,7 @@ namespace disc
       const bool patientIdValue = patient.size() <= 64 && std::all_of(patient.begin(), patient.end(), [](char c) {
         return static_cast<unsigned char>(c) >= 0x20 && c != '\\' && c != 0x7f;
       });
-      if (!patient.empty() && !IsOrthancId(patient) && !patientIdValue)
+      if (!patientIdValue)  // an Orthanc identifier is such a value too
       {
         throw Exception(ErrorKind::BadRequest, "?patient= must be an Orthanc identifier or a DICOM PatientID (at most 64 "
                                                "characters, no control characters or backslash), not \"" +
