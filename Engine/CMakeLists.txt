@@ -5,6 +5,7 @@ add_library(disc_core STATIC
   IndexBox.cpp
   ImageStatistics.cpp
   MaskErosion.cpp
+  Excerpt.cpp
   Params.cpp
   ParamTable.cpp
   RunContext.cpp

@@ -1,6 +1,7 @@
 #include "Params.h"
 
 #include "Exception.h"
+#include "Excerpt.h"
 #include "ParamTable.h"
 
 #include <type_traits>
@@ -97,7 +98,7 @@ namespace disc
     {
       return Mode::Demons;
     }
-    throw Exception(ErrorKind::BadParameter, "Mode must be \"disc\" or \"demons\", not \"" + text + "\"");
+    throw Exception(ErrorKind::BadParameter, "Mode must be \"disc\" or \"demons\", not \"" + Excerpt(text) + "\"");
   }
 
   ForceType ParseForceType(const std::string& text)
@@ -110,7 +111,7 @@ namespace disc
       }
     }
     throw Exception(ErrorKind::BadParameter,
-                    "Force must be \"double\", \"passive\" or \"active\", not \"" + text + "\"");
+                    "Force must be \"double\", \"passive\" or \"active\", not \"" + Excerpt(text) + "\"");
   }
 
   DeviceChoice ParseDeviceChoice(const std::string& text)
@@ -123,6 +124,6 @@ namespace disc
       }
     }
     throw Exception(ErrorKind::BadParameter,
-                    "Device must be \"auto\", \"cpu\" or \"cuda\", not \"" + text + "\"");
+                    "Device must be \"auto\", \"cpu\" or \"cuda\", not \"" + Excerpt(text) + "\"");
   }
 }

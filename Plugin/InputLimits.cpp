@@ -2,8 +2,6 @@
 
 #include "Exception.h"
 
-#include <cstdio>
-
 namespace disc
 {
   void CheckJsonBounds(const std::string& body, size_t maxBytes, int maxDepth)
@@ -73,30 +71,5 @@ namespace disc
       throw Exception(ErrorKind::BadRequest, what + " must be an Orthanc identifier (five groups of 8 lowercase "
                                                     "hexadecimal digits joined by '-'), not \"" + Excerpt(text) + "\"");
     }
-  }
-
-  std::string Excerpt(const std::string& text)
-  {
-    std::string out;
-    size_t shown = 0;
-    for (; shown < text.size() && shown < kMaxQuotedCharacters; shown++)
-    {
-      const unsigned char c = static_cast<unsigned char>(text[shown]);
-      if (c < 0x20 || c >= 0x7f || c == '"' || c == '\\')
-      {
-        char escaped[8];
-        std::snprintf(escaped, sizeof(escaped), "\\x%02x", c);
-        out += escaped;
-      }
-      else
-      {
-        out += static_cast<char>(c);
-      }
-    }
-    if (shown < text.size())
-    {
-      out += "... (" + std::to_string(text.size()) + " bytes)";
-    }
-    return out;
   }
 }

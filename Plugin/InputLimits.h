@@ -3,6 +3,8 @@
 // nested deeply enough crashes jsoncpp's recursive parser (and Orthanc with it), a megabyte
 // echoed into an error message floods logs and pages, and an "identifier" with '?', '/' or a
 // NUL byte would be spliced into Orthanc REST paths.
+#include "Excerpt.h"
+
 #include <cstddef>
 #include <string>
 
@@ -10,7 +12,6 @@ namespace disc
 {
   constexpr size_t kMaxBodyBytes = 64 * 1024;  // a registration request is well under 2 KB
   constexpr int kMaxJsonDepth = 16;            // the deepest valid request nests 4 levels
-  constexpr size_t kMaxQuotedCharacters = 100;
 
   // Throws Exception(BadRequest) when `body` is longer than `maxBytes` or nests arrays and
   // objects deeper than `maxDepth`. A linear scan that skips strings; it does not validate
@@ -23,8 +24,4 @@ namespace disc
 
   // Throws Exception(BadRequest) "<what> must be an Orthanc identifier ..., not \"<excerpt>\"".
   void RequireOrthancId(const std::string& text, const std::string& what);
-
-  // `text` for a message: at most kMaxQuotedCharacters characters, bytes outside printable
-  // ASCII written as \xNN, and "... (N bytes)" when cut.
-  std::string Excerpt(const std::string& text);
 }

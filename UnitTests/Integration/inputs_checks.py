@@ -147,6 +147,7 @@ def bad_request_rows(ids, fast):
         ("Levels 99", with_(Parameters={"Levels": 99}), 400, "Parameters.Levels"),
         ("negative iterations", with_(Parameters={"MaxIterationsPerLevel": -1}), 400, "MaxIterationsPerLevel"),
         ("unknown mode", with_(Parameters={"Mode": "magic"}), 400, "Mode"),
+        ("60 KB mode", with_(Parameters={"Mode": "m" * 60000}), 400, "(60000 bytes)"),
         ("unknown device", with_(Parameters={"Device": "tpu"}), 400, "Device"),
         ("sigma as text", with_(Parameters={"SmoothingSigma": "3"}), 400, "SmoothingSigma"),
         ("histogram bins", with_(Parameters={"Rigid": {"HistogramBins": 100000}}), 400, "HistogramBins"),

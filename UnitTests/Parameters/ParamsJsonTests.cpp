@@ -92,3 +92,17 @@ namespace disc
     EXPECT_EQ(3u, json["FillRadius"].size());
   }
 }
+
+namespace disc
+{
+  TEST(ParamsJson, ChoicesQuoteAtMostAHundredCharacters)
+  {
+    const std::string huge(60000, 'm');
+    for (const char* key : {"Mode", "Force", "Device"})
+    {
+      const std::string error = ErrorOf(std::string("{\"") + key + "\": \"" + huge + "\"}");
+      EXPECT_LT(error.size(), 300u) << key;
+      EXPECT_NE(std::string::npos, error.find("... (60000 bytes)")) << error;
+    }
+  }
+}
