@@ -21,7 +21,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 OUTPUT_MARK = 5472  # ResultStore.h
 # The small CBCT (36x44x14), registered by the automation: a deformable stage long enough to be
 # caught by polling, a job of a few seconds on 2 cores.
-PARAMETERS = {"Levels": 1, "MaxIterationsPerLevel": 30, "StopEpsilon": 0, "StopWindow": 1000,
+PARAMETERS = {"Levels": 1, "MaxIterationsPerLevel": 300, "StopEpsilon": 0, "StopWindow": 1000,
               "Rigid": {"Levels": 1, "IterationsPerLevel": 50, "SamplingFraction": 0.5}}
 # The 512x512x14 CBCT, registered by a request (its copies are not taken for CBCTs by the
 # automation: manufacturer "Acme"), with a REG on its own grid ("RegGridSpacing": 0, 44 MB):
