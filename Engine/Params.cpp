@@ -47,6 +47,10 @@ namespace disc
             "Rigid.SamplingFraction must be in (0, 1]");
     Require(rigid.histogramBins >= 8 && rigid.histogramBins <= 512,
             "Rigid.HistogramBins must be in [8, 512]");
+    Require(rigid.finestSpacingMm >= 0.25 && rigid.finestSpacingMm <= 20,
+            "Rigid.FinestSpacingMm must be in [0.25, 20]");
+    Require(rigid.samplesPerLevel >= 1000 && rigid.samplesPerLevel <= 10000000,
+            "Rigid.SamplesPerLevel must be in [1000, 10000000]");
   }
 
   const char* ToString(Mode mode)

@@ -30,10 +30,16 @@ namespace disc
   struct RigidParams
   {
     bool enabled = true;           // rigid pre-alignment before DIR (ITK, Mattes MI)
-    int levels = 3;                // shrink factors 4, 2, 1
-    int iterationsPerLevel = 200;
-    double samplingFraction = 0.05;
+    int levels = 3;                // pyramid: spacings 4x, 2x, 1x finestSpacingMm; full resolution: shrink 4, 2, 1
+    int iterationsPerLevel = 200;  // the cap of each level
     int histogramBins = 50;
+    // The default method runs every level on block-averaged copies of both images with a fixed
+    // sample budget; fullResolution restores the previous stage (ITK's schedule on the
+    // full-resolution images, samplingFraction of their voxels, a line-search descent).
+    bool fullResolution = false;
+    double finestSpacingMm = 2.0;  // pyramid: spacing of the finest level
+    int samplesPerLevel = 10000;   // pyramid: fixed-image samples per level
+    double samplingFraction = 0.05;  // full resolution: share of the voxels sampled
   };
 
   struct RegistrationParams

@@ -18,6 +18,8 @@ add_library(disc_itk STATIC
   RigidTransform.cpp
   MaskErosion.cpp
   RigidRegistration.cpp
+  RigidFullResolution.cpp
+  RigidPyramid.cpp
   Resampling.cpp
   CtCbctPipeline.cpp
 )

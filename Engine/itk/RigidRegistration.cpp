@@ -2,49 +2,121 @@
 
 #include "Exception.h"
 #include "ImageStatistics.h"
-#include "ItkBridge.h"
+#include "RigidSteps.h"
 
-#include <itkCommand.h>
-#include <itkImageMaskSpatialObject.h>
-#include <itkImageRegistrationMethodv4.h>
-#include <itkMattesMutualInformationImageToImageMetricv4.h>
-#include <itkRegistrationParameterScalesFromPhysicalShift.h>
-#include <itkGradientDescentLineSearchOptimizerv4.h>
-#include <itkShrinkImageFilter.h>
-#include <itkVersorRigid3DTransform.h>
-
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <limits>
 #include <sstream>
 
 namespace disc
 {
-  namespace
+  namespace rigid
   {
-    using Transform = itk::VersorRigid3DTransform<double>;
-    using Optimizer = itk::GradientDescentLineSearchOptimizerv4;
-    using Metric = itk::MattesMutualInformationImageToImageMetricv4<ItkImage, ItkImage>;
-    using Method = itk::ImageRegistrationMethodv4<ItkImage, ItkImage, Transform>;
-    using SpatialMask = itk::ImageMaskSpatialObject<3>;
-
-    // Outliers (a CBCT's truncation band at thousands of HU) would squeeze the tissue into a
-    // few histogram bins: both images are clamped to their 0.5% .. 99.5% quantiles first.
-    constexpr double kLowQuantile = 0.005;
-    constexpr double kHighQuantile = 0.995;
-    constexpr int kSamplingSeed = 20121;
-    constexpr double kMinimumSamples = 20000;
-    constexpr double kSearchStep = 10.0;  // mm; the search covers +-20 mm on each axis
-
-    itk::Point<double, 3> ToPoint(const Vec3& v)
+    namespace
     {
-      itk::Point<double, 3> p;
-      for (unsigned a = 0; a < 3; a++)
+      constexpr double kSearchStep = 10.0;  // mm; the search covers +-20 mm on each axis
+
+      itk::Point<double, 3> ToPoint(const Vec3& v)
       {
-        p[a] = v[a];
+        itk::Point<double, 3> p;
+        for (unsigned a = 0; a < 3; a++)
+        {
+          p[a] = v[a];
+        }
+        return p;
       }
-      return p;
+
+      Vec3 Difference(const Vec3& a, const Vec3& b)
+      {
+        return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}};
+      }
+    }
+
+    void PrepareInputs(const Image& fixed, const Mask* fixedMask, const Image& moving, Inputs& inputs)
+    {
+      // Only the mask's bounding box matters: cropping saves most of the later work.
+      if (fixedMask)
+      {
+        const IndexBox box = BoundingBox(*fixedMask);
+        inputs.fixed = Crop(fixed, box);
+        inputs.croppedMask = Crop(*fixedMask, box);
+        inputs.mask = &inputs.croppedMask;
+      }
+      else
+      {
+        inputs.fixed = fixed;
+        inputs.mask = nullptr;
+      }
+      inputs.moving = &moving;
+      inputs.fixedWindow = IntensityQuantiles(inputs.fixed, inputs.mask, kLowQuantile, kHighQuantile);
+      inputs.movingWindow = IntensityQuantiles(moving, nullptr, kLowQuantile, kHighQuantile);
+    }
+
+    Vec3 RotationCentre(const Inputs& inputs)
+    {
+      return WeightedCentroid(inputs.fixed, inputs.mask, inputs.fixedWindow[0], inputs.fixedWindow[1]);
+    }
+
+    Vec3 ChooseStartTranslation(const Inputs& inputs, const StartMetric& metric,
+                                const RigidObservers& observers, std::string& initialization)
+    {
+      const Vec3 fixedCentroid = RotationCentre(inputs);
+      const Vec3 movingCentroid =
+        WeightedCentroid(*inputs.moving, nullptr, inputs.movingWindow[0], inputs.movingWindow[1]);
+      struct Candidate
+      {
+        const char* name;
+        Vec3 translation;
+      };
+      const Candidate candidates[] = {
+        {"identity", {{0, 0, 0}}},
+        {"centroids", Difference(movingCentroid, fixedCentroid)},
+        {"centres", Difference(GridCentre(inputs.moving->geometry), GridCentre(inputs.fixed.geometry))}};
+      double best = std::numeric_limits<double>::infinity();
+      Vec3 bestTranslation{{0, 0, 0}};
+      auto consider = [&](const char* name, const Vec3& translation) {
+        const double value = metric(translation);
+        if (value < best)
+        {
+          best = value;
+          bestTranslation = translation;
+          initialization = name;
+        }
+        return value;
+      };
+      for (const auto& candidate : candidates)
+      {
+        const double value = consider(candidate.name, candidate.translation);
+        std::ostringstream line;
+        line << "rigid start " << candidate.name << ": translation " << candidate.translation[0] << ", "
+             << candidate.translation[1] << ", " << candidate.translation[2] << " mm, MI " << value;
+        Log(observers, line.str());
+      }
+      // Gradient descent has a capture range of a few voxels of the coarsest level; set-up errors
+      // of a few centimetres are found by a search on a grid of translations around the best start.
+      const Vec3 centre = bestTranslation;
+      const std::string chosen = initialization;
+      for (double dz : {-kSearchStep, 0.0, kSearchStep})
+        for (double dy : {-kSearchStep, 0.0, kSearchStep})
+          for (double dx : {-kSearchStep, 0.0, kSearchStep})
+            for (double scale : {1.0, 2.0})
+            {
+              if (dx != 0 || dy != 0 || dz != 0)
+              {
+                consider(chosen.c_str(), {{centre[0] + scale * dx, centre[1] + scale * dy, centre[2] + scale * dz}});
+              }
+            }
+      initialization = chosen;
+      std::ostringstream line;
+      line << "rigid start after the translation search: " << bestTranslation[0] << ", " << bestTranslation[1]
+           << ", " << bestTranslation[2] << " mm, MI " << best;
+      Log(observers, line.str());
+      if (!(best < std::numeric_limits<double>::infinity()))
+      {
+        throw Exception(ErrorKind::BadInput,
+                        "rigid registration: the CT and the CBCT do not overlap from any starting point");
+      }
+      return bestTranslation;
     }
 
     Transform::Pointer StartingTransform(const Vec3& centre, const Vec3& translation)
@@ -58,39 +130,6 @@ namespace disc
       }
       transform->SetTranslation(t);
       return transform;
-    }
-
-    int ShrinkOfLevel(int level, int levels)
-    {
-      return 1 << (levels - 1 - level);
-    }
-
-    // Mattes MI of a starting transform on the coarsest grid; +inf when the overlap is too
-    // small for the metric to be evaluated.
-    double StartingMetric(const ItkImage::Pointer& coarseFixed, const ItkImage::Pointer& moving,
-                          const SpatialMask::Pointer& mask, const Transform::Pointer& transform,
-                          int bins)
-    {
-      auto metric = Metric::New();
-      metric->SetNumberOfHistogramBins(bins);
-      metric->SetUseMovingImageGradientFilter(false);
-      metric->SetUseFixedImageGradientFilter(false);
-      metric->SetFixedImage(coarseFixed);
-      metric->SetMovingImage(moving);
-      metric->SetMovingTransform(transform);
-      if (mask)
-      {
-        metric->SetFixedImageMask(mask);
-      }
-      try
-      {
-        metric->Initialize();
-        return metric->GetValue();
-      }
-      catch (const itk::ExceptionObject&)
-      {
-        return std::numeric_limits<double>::infinity();
-      }
     }
 
     RigidTransform FromItkTransform(const Transform& transform)
@@ -120,239 +159,43 @@ namespace disc
       }
     }
 
-    // The starting transform (centred on the fixed body centroid) and its name.
-    Transform::Pointer ChooseStart(const Image& fixedImage, const Mask* fixedMask,
-                                   const std::array<float, 2>& fixedWindow, const Image& movingImage,
-                                   const std::array<float, 2>& movingWindow,
-                                   const ItkImage::Pointer& coarseFixed, const ItkImage::Pointer& moving,
-                                   const SpatialMask::Pointer& mask, int bins, const RigidObservers& observers,
-                                   std::string& initialization)
+    void ReportProgress(const RigidObservers& observers, const std::vector<double>& levelWeight, int level,
+                        int iteration, int iterationCap)
     {
-      // The starting point: already in one frame, body centroids, or grid centres.
-      const Vec3 fixedCentroid = WeightedCentroid(fixedImage, fixedMask, fixedWindow[0], fixedWindow[1]);
-      const Vec3 movingCentroid = WeightedCentroid(movingImage, nullptr, movingWindow[0], movingWindow[1]);
-      const Vec3 fixedCentre = GridCentre(fixedImage.geometry);
-      const Vec3 movingCentre = GridCentre(movingImage.geometry);
-      struct Candidate
+      if (!observers.progress)
       {
-        const char* name;
-        Vec3 translation;
-      };
-      const Candidate candidates[] = {
-        {"identity", {{0, 0, 0}}},
-        {"centroids", {{movingCentroid[0] - fixedCentroid[0], movingCentroid[1] - fixedCentroid[1],
-                        movingCentroid[2] - fixedCentroid[2]}}},
-        {"centres", {{movingCentre[0] - fixedCentre[0], movingCentre[1] - fixedCentre[1],
-                      movingCentre[2] - fixedCentre[2]}}}};
-      Transform::Pointer transform;
-      double best = std::numeric_limits<double>::infinity();
-      Vec3 bestTranslation{{0, 0, 0}};
-      auto consider = [&](const char* name, const Vec3& translation) {
-        auto t = StartingTransform(fixedCentroid, translation);
-        const double value = StartingMetric(coarseFixed, moving, mask, t, bins);
-        if (value < best)
-        {
-          best = value;
-          transform = t;
-          bestTranslation = translation;
-          initialization = name;
-        }
-        return value;
-      };
-      for (const auto& candidate : candidates)
-      {
-        const double value = consider(candidate.name, candidate.translation);
-        std::ostringstream line;
-        line << "rigid start " << candidate.name << ": translation " << candidate.translation[0] << ", "
-             << candidate.translation[1] << ", " << candidate.translation[2] << " mm, MI " << value;
-        Log(observers, line.str());
+        return;
       }
-      // Gradient descent has a capture range of a few voxels of the coarsest level; set-up errors
-      // of a few centimetres are found by a search on a grid of translations around the best start.
-      const Vec3 centre = bestTranslation;
-      const std::string chosen = initialization;
-      for (double dz : {-kSearchStep, 0.0, kSearchStep})
-        for (double dy : {-kSearchStep, 0.0, kSearchStep})
-          for (double dx : {-kSearchStep, 0.0, kSearchStep})
-            for (double scale : {1.0, 2.0})
-            {
-              if (dx != 0 || dy != 0 || dz != 0)
-              {
-                consider(chosen.c_str(), {{centre[0] + scale * dx, centre[1] + scale * dy, centre[2] + scale * dz}});
-              }
-            }
-      initialization = chosen;
+      double total = 0, done = 0;
+      for (size_t l = 0; l < levelWeight.size(); l++)
       {
-        std::ostringstream line;
-        line << "rigid start after the translation search: " << bestTranslation[0] << ", " << bestTranslation[1]
-             << ", " << bestTranslation[2] << " mm, MI " << best;
-        Log(observers, line.str());
+        total += levelWeight[l];
+        done += static_cast<int>(l) < level ? levelWeight[l] : 0.0;
       }
-      if (!transform)
-      {
-        throw Exception(ErrorKind::BadInput,
-                        "rigid registration: the CT and the CBCT do not overlap from any starting point");
-      }
-      return transform;
+      done += levelWeight[level] * std::min(1.0, static_cast<double>(iteration) / iterationCap);
+      observers.progress(done / total, level, iteration);
     }
   }
 
-  RigidResult RegisterRigid(const Image& fullFixed, const Mask* fullMask, const Image& movingImage,
+  RigidResult RegisterRigid(const Image& fixed, const Mask* fixedMask, const Image& moving,
                             const RigidParams& params, const RigidObservers& observers)
   {
     const auto start = std::chrono::steady_clock::now();
-    // Only the mask's bounding box matters (a CBCT's field of view may fill a small part of
-    // its grid): cropping saves most of the smoothing, shrinking and sampling.
-    const IndexBox box = fullMask ? BoundingBox(*fullMask) : IndexBox{};
-    const Image fixedImage = fullMask ? Crop(fullFixed, box) : fullFixed;
-    const Mask croppedMask = fullMask ? Crop(*fullMask, box) : Mask();
-    const Mask* fixedMask = fullMask ? &croppedMask : nullptr;
-    const auto fixedWindow = IntensityQuantiles(fixedImage, fixedMask, kLowQuantile, kHighQuantile);
-    const auto movingWindow = IntensityQuantiles(movingImage, nullptr, kLowQuantile, kHighQuantile);
-    auto fixed = ToItk(Clamped(fixedImage, fixedWindow[0], fixedWindow[1]));
-    auto moving = ToItk(Clamped(movingImage, movingWindow[0], movingWindow[1]));
-
-    SpatialMask::Pointer mask;
-    if (fixedMask)
-    {
-      mask = SpatialMask::New();
-      mask->SetImage(ToItk(*fixedMask));
-      mask->Update();
-    }
-
-    const int levels = params.levels;
-    auto shrink = itk::ShrinkImageFilter<ItkImage, ItkImage>::New();
-    shrink->SetInput(fixed);
-    shrink->SetShrinkFactors(ShrinkOfLevel(0, levels));
-    shrink->Update();
-
-    RigidResult result;
-    const Transform::Pointer transform =
-      ChooseStart(fixedImage, fixedMask, fixedWindow, movingImage, movingWindow, shrink->GetOutput(), moving,
-                  mask, params.histogramBins, observers, result.initialization);
-
-    auto metric = Metric::New();
-    metric->SetNumberOfHistogramBins(params.histogramBins);
-    metric->SetUseMovingImageGradientFilter(false);
-    metric->SetUseFixedImageGradientFilter(false);
-    if (mask)
-    {
-      metric->SetFixedImageMask(mask);
-    }
-
-    auto scales = itk::RegistrationParameterScalesFromPhysicalShift<Metric>::New();
-    scales->SetMetric(metric);
-    auto optimizer = Optimizer::New();
-    optimizer->SetScalesEstimator(scales);
-    optimizer->SetNumberOfIterations(params.iterationsPerLevel);
-    optimizer->SetDoEstimateLearningRateOnce(false);
-    optimizer->SetDoEstimateLearningRateAtEachIteration(true);
-    optimizer->SetLowerLimit(0);
-    optimizer->SetUpperLimit(2);
-    optimizer->SetEpsilon(0.2);
-    optimizer->SetMaximumLineSearchIterations(10);
-    optimizer->SetConvergenceWindowSize(10);
-    optimizer->SetMinimumConvergenceValue(1e-6);
-
-    Method::ShrinkFactorsArrayType shrinkFactors(levels);
-    Method::SmoothingSigmasArrayType sigmas(levels);
-    for (int level = 0; level < levels; level++)
-    {
-      shrinkFactors[level] = ShrinkOfLevel(level, levels);
-      sigmas[level] = shrinkFactors[level] > 1 ? 0.5 * shrinkFactors[level] : 0.0;
-    }
-    // The sampling fraction, but never fewer than kMinimumSamples samples inside the mask: on a
-    // small image a fraction alone leaves the histogram too noisy to register.
-    size_t maskCount = fixedImage.voxels.size();
-    if (fixedMask)
-    {
-      maskCount = static_cast<size_t>(std::count(fixedMask->voxels.begin(), fixedMask->voxels.end(), 1));
-    }
-    Method::MetricSamplingPercentageArrayType samplingPerLevel(levels);
-    for (int level = 0; level < levels; level++)
-    {
-      const double voxels = std::max(1.0, maskCount / std::pow(static_cast<double>(shrinkFactors[level]), 3));
-      samplingPerLevel[level] = std::min(1.0, std::max(params.samplingFraction, kMinimumSamples / voxels));
-    }
-    auto method = Method::New();
-    method->SetFixedImage(fixed);
-    method->SetMovingImage(moving);
-    method->SetMetric(metric);
-    method->SetOptimizer(optimizer);
-    method->SetInitialTransform(transform);
-    method->InPlaceOn();
-    method->SetNumberOfLevels(levels);
-    method->SetShrinkFactorsPerLevel(shrinkFactors);
-    method->SetSmoothingSigmasPerLevel(sigmas);
-    method->SetSmoothingSigmasAreSpecifiedInPhysicalUnits(false);
-    method->SetMetricSamplingStrategy(Method::MetricSamplingStrategyEnum::RANDOM);
-    method->SetMetricSamplingPercentagePerLevel(samplingPerLevel);
-    method->MetricSamplingReinitializeSeed(kSamplingSeed);
-
-    // The scales estimator turns each gradient step into a physical shift of at most one voxel
-    // of the level; the line search then scales that step by 0..2.
-    double minSpacing = fixedImage.geometry.spacing[0];
-    for (double s : fixedImage.geometry.spacing)
-    {
-      minSpacing = std::min(minSpacing, s);
-    }
-    method->AddObserver(itk::MultiResolutionIterationEvent(), [&](const itk::EventObject&) {
-      const double voxel = minSpacing * shrinkFactors[method->GetCurrentLevel()];
-      optimizer->SetMaximumStepSizeInPhysicalUnits(voxel);
-      result.iterationsPerLevel.push_back(0);
-    });
-
-    // Progress weighs each level by its number of voxels.
-    std::vector<double> levelWeight(levels);
-    double totalWeight = 0;
-    for (int level = 0; level < levels; level++)
-    {
-      levelWeight[level] = 1.0 / std::pow(static_cast<double>(shrinkFactors[level]), 3);
-      totalWeight += levelWeight[level];
-    }
-    optimizer->AddObserver(itk::IterationEvent(), [&](const itk::EventObject&) {
-      const int level = static_cast<int>(method->GetCurrentLevel());
-      const int iteration = static_cast<int>(optimizer->GetCurrentIteration()) + 1;
-      result.iterationsPerLevel.back() = iteration;
-      if (Cancelled(observers))
-      {
-        optimizer->StopOptimization();
-        return;
-      }
-      if (observers.progress)
-      {
-        double done = 0;
-        for (int l = 0; l < level; l++)
-        {
-          done += levelWeight[l];
-        }
-        done += levelWeight[level] * iteration / params.iterationsPerLevel;
-        observers.progress(done / totalWeight, level, iteration);
-      }
-    });
-
-    try
-    {
-      method->Update();
-    }
-    catch (const itk::ExceptionObject& e)
-    {
-      throw Exception(ErrorKind::BadInput, "rigid registration failed: " + OneLine(e.GetDescription()));
-    }
-    if (Cancelled(observers))
+    rigid::Inputs inputs;
+    rigid::PrepareInputs(fixed, fixedMask, moving, inputs);
+    RigidResult result = params.fullResolution ? rigid::RegisterFullResolution(inputs, params, observers)
+                                               : rigid::RegisterOnPyramid(inputs, params, observers);
+    if (rigid::Cancelled(observers))
     {
       throw Exception(ErrorKind::Cancelled, "cancelled during the rigid registration");
     }
-
-    result.transform = FromItkTransform(*method->GetTransform());
-    result.metricValue = optimizer->GetValue();
     result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::ostringstream line;
     line << "rigid: start " << result.initialization << ", translation " << result.transform.translation[0]
          << ", " << result.transform.translation[1] << ", " << result.transform.translation[2]
          << " mm, rotation " << result.transform.RotationAngleDegrees() << " deg, MI " << result.metricValue
          << ", " << result.seconds << " s";
-    Log(observers, line.str());
+    rigid::Log(observers, line.str());
     return result;
   }
 }

@@ -38,7 +38,7 @@ namespace disc
         buffer->assign(n, 0.0);
       }
       level.fillState.assign(n, FillState_Outside);
-      for (auto* list : {&level.unknown, &level.remaining})
+      for (auto* list : {&level.unknown, &level.remaining, &level.newlyKnown})
       {
         list->clear();
         list->reserve(n);

@@ -4,6 +4,7 @@
 #include "CpuParallel.h"
 #include "CpuSeparable.h"
 
+#include <algorithm>
 #include <utility>
 
 namespace disc
@@ -21,38 +22,53 @@ namespace disc
       BoxSum3D(level.boxInput, out, level.boxScratch, level.grid.size, radius, threads);
     }
 
-    // Eq. 8-10, one Jacobi pass: every unknown voxel with known neighbours in T takes their
-    // intensity-weighted average (the plain average if every weight underflows).
+    // The neighbourhood T of voxel (i, j, k), clipped to the grid.
+    struct Neighbourhood
+    {
+      int x0, x1, y0, y1, z0, z1;
+    };
+
+    Neighbourhood NeighbourhoodOf(size_t v, const std::array<int, 3>& size, const std::array<int, 3>& r)
+    {
+      const int i = static_cast<int>(v % size[0]);
+      const int j = static_cast<int>((v / size[0]) % size[1]);
+      const int k = static_cast<int>(v / (static_cast<size_t>(size[0]) * size[1]));
+      return {std::max(i - r[0], 0), std::min(i + r[0], size[0] - 1), std::max(j - r[1], 0),
+              std::min(j + r[1], size[1] - 1), std::max(k - r[2], 0), std::min(k + r[2], size[2] - 1)};
+    }
+
+    // Eq. 8-10, one Jacobi pass over the candidates: every one with known neighbours in T takes
+    // their intensity-weighted average (the plain average if every weight underflows).
     void FillPass(CpuLevel& level, const CorrectionSettings& settings, int threads)
     {
       const auto& size = level.grid.size;
-      const auto& r = settings.fillRadius;
+      const size_t nx = size[0], slice = nx * size[1];
       const float invH2 = 1.0f / (settings.fillH * settings.fillH);
-      ParallelFor(static_cast<int64_t>(level.unknown.size()), threads, [&](int64_t e) {
+      const uint8_t* state = level.fillState.data();
+      const float* fixed = level.fixed.data();
+      const float* a = level.a.data();
+      const float* b = level.b.data();
+      // The cost of a candidate varies with its known neighbours: dynamic chunks balance it.
+      ParallelForDynamic(static_cast<int64_t>(level.unknown.size()), threads, [&](int64_t e) {
         const size_t centre = level.unknown[e];
-        const int i = static_cast<int>(centre % size[0]);
-        const int j = static_cast<int>((centre / size[0]) % size[1]);
-        const int k = static_cast<int>(centre / (static_cast<size_t>(size[0]) * size[1]));
-        const float sCentre = level.fixed[centre];
+        const Neighbourhood t = NeighbourhoodOf(centre, size, settings.fillRadius);
+        const float sCentre = fixed[centre];
         float sumW = 0, sumWA = 0, sumWB = 0, sumA = 0, sumB = 0;
         int known = 0;
-        for (int z = k - r[2]; z <= k + r[2]; z++)
+        for (int z = t.z0; z <= t.z1; z++)
         {
-          if (z < 0 || z >= size[2]) continue;
-          for (int y = j - r[1]; y <= j + r[1]; y++)
+          for (int y = t.y0; y <= t.y1; y++)
           {
-            if (y < 0 || y >= size[1]) continue;
-            for (int x = i - r[0]; x <= i + r[0]; x++)
+            const size_t row = z * slice + y * nx;
+            for (size_t n = row + t.x0; n <= row + t.x1; n++)
             {
-              if (x < 0 || x >= size[0]) continue;
-              const size_t n = level.grid.Index(x, y, z);
-              if (level.fillState[n] != FillState_Known) continue;
-              const float w = FillWeight(level.fixed[n], sCentre, invH2);
+              if (state[n] != FillState_Known) continue;
+              const float w = FillWeight(fixed[n], sCentre, invH2);
               sumW += w;
-              sumWA += w * level.a[n];
-              sumWB += w * level.b[n];
-              sumA += level.a[n];
-              sumB += level.b[n];
+              sumWA += w * a[n];
+              sumWB += w * b[n];
+              sumA += a[n];
+              sumB += b[n];
               known++;
             }
           }
@@ -66,8 +82,44 @@ namespace disc
       });
     }
 
+    // The next pass's candidates: the unknown voxels in T of a voxel the last pass filled (no
+    // other unknown voxel has gained a known neighbour), each once and in index order.
+    void NextCandidates(CpuLevel& level, const std::array<int, 3>& r)
+    {
+      const auto& size = level.grid.size;
+      const size_t nx = size[0], slice = nx * size[1];
+      uint8_t* state = level.fillState.data();
+      level.remaining.clear();
+      for (uint32_t v : level.newlyKnown)
+      {
+        const Neighbourhood t = NeighbourhoodOf(v, size, r);
+        for (int z = t.z0; z <= t.z1; z++)
+        {
+          for (int y = t.y0; y <= t.y1; y++)
+          {
+            const size_t row = z * slice + y * nx;
+            for (size_t n = row + t.x0; n <= row + t.x1; n++)
+            {
+              if (state[n] == FillState_Unknown)
+              {
+                state[n] = FillState_Candidate;
+                level.remaining.push_back(static_cast<uint32_t>(n));
+              }
+            }
+          }
+        }
+      }
+      std::sort(level.remaining.begin(), level.remaining.end());
+      for (uint32_t v : level.remaining)
+      {
+        state[v] = FillState_Unknown;
+      }
+      std::swap(level.unknown, level.remaining);
+    }
+
     // Runs fill passes until every masked voxel has a value or a pass fills nothing; voxels
-    // that no known voxel ever reaches get the identity correction (a = 1, b = 0).
+    // that no known voxel ever reaches get the identity correction (a = 1, b = 0). The first
+    // pass looks at every masked voxel, each later one only at the candidates of NextCandidates.
     void FillMasked(CpuLevel& level, const CorrectionSettings& settings, int threads)
     {
       level.unknown.clear();
@@ -78,40 +130,52 @@ namespace disc
           level.unknown.push_back(static_cast<uint32_t>(v));
         }
       }
-      level.stats.maskedCount = static_cast<double>(level.unknown.size());
+      size_t unfilled = level.unknown.size();
+      level.stats.maskedCount = static_cast<double>(unfilled);
       level.stats.fillPasses = 0;
-      while (!level.unknown.empty())
+      while (unfilled > 0)
       {
-        FillPass(level, settings, threads);
         level.stats.fillPasses++;
-        level.remaining.clear();
+        if (level.unknown.empty())
+        {
+          break;  // no known voxel reaches the rest: this pass would fill nothing
+        }
+        FillPass(level, settings, threads);
+        level.newlyKnown.clear();
         for (size_t e = 0; e < level.unknown.size(); e++)
         {
-          const uint32_t v = level.unknown[e];
           if (level.filled[e])
           {
+            const uint32_t v = level.unknown[e];
             level.a[v] = level.newA[e];
             level.b[v] = level.newB[e];
             level.fillState[v] = FillState_Known;
-          }
-          else
-          {
-            level.remaining.push_back(v);
+            level.newlyKnown.push_back(v);
           }
         }
-        if (level.remaining.size() == level.unknown.size())
+        if (level.newlyKnown.empty())
         {
           break;  // no known voxel reaches the rest
         }
-        std::swap(level.unknown, level.remaining);
+        unfilled -= level.newlyKnown.size();
+        if (unfilled > 0)
+        {
+          NextCandidates(level, settings.fillRadius);
+        }
       }
-      // Here `unknown` is empty, or holds the voxels the last pass could not reach.
-      level.stats.unfilledCount = static_cast<double>(level.unknown.size());
-      for (uint32_t v : level.unknown)
+      // The voxels no pass reached.
+      level.stats.unfilledCount = static_cast<double>(unfilled);
+      if (unfilled > 0)
       {
-        level.a[v] = 1;
-        level.b[v] = 0;
-        level.fillState[v] = FillState_Known;
+        for (size_t v = 0; v < level.voxels; v++)
+        {
+          if (level.fillState[v] == FillState_Unknown)
+          {
+            level.a[v] = 1;
+            level.b[v] = 0;
+            level.fillState[v] = FillState_Known;
+          }
+        }
       }
     }
   }

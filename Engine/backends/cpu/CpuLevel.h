@@ -13,7 +13,8 @@ namespace disc
   {
     FillState_Outside = 0,  // not a valid voxel: never corrected
     FillState_Known = 1,    // a and b are set
-    FillState_Unknown = 2   // masked by xi, waiting for the fill
+    FillState_Unknown = 2,  // masked by xi, waiting for the fill
+    FillState_Candidate = 3 // unknown, already listed for the next fill pass
   };
 
   struct CpuLevel
@@ -48,8 +49,9 @@ namespace disc
 
     // Weighted fill.
     std::vector<uint8_t> fillState;
-    std::vector<uint32_t> unknown;     // voxels still to fill
+    std::vector<uint32_t> unknown;     // the pass's candidates: voxels still to fill
     std::vector<uint32_t> remaining;   // the next pass's list
+    std::vector<uint32_t> newlyKnown;  // voxels the last pass filled
     std::vector<float> newA;           // per entry of `unknown`
     std::vector<float> newB;
     std::vector<uint8_t> filled;

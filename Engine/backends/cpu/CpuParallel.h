@@ -17,6 +17,20 @@ namespace disc
     (void) threads;
   }
 
+  // The same with chunks handed out as threads become free, for bodies of uneven cost.
+  template <typename Body>
+  void ParallelForDynamic(int64_t count, int threads, const Body& body)
+  {
+#if defined(_OPENMP)
+#  pragma omp parallel for schedule(dynamic, 1024) num_threads(threads)
+#endif
+    for (int64_t i = 0; i < count; i++)
+    {
+      body(i);
+    }
+    (void) threads;
+  }
+
   // Sums body(i) in double, with a fixed split so the result does not depend on scheduling.
   template <typename Body>
   double ParallelSum(int64_t count, int threads, const Body& body)

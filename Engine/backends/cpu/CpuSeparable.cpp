@@ -103,28 +103,44 @@ namespace disc
     const long r = static_cast<long>(kernel.size() / 2);
     if (layout.inner == 1)
     {
-      // Along x the lines are contiguous: convolve each row directly.
+      // Along x the lines are contiguous: convolve each row directly, kRowBlock outputs at a
+      // time in the interior (each output still sums its taps in order, so the block only lets
+      // the compiler use vector lanes).
+      constexpr long kRowBlock = 8;
       ParallelFor(static_cast<int64_t>(layout.outer), threads, [&](int64_t o) {
         const float* row = in + o * n;
         float* target = out + o * n;
-        for (long a = 0; a < n; a++)
-        {
+        auto clampedTap = [&](long a) {
           float sum = 0;
-          if (a >= r && a + r < n)
+          for (long t = -r; t <= r; t++)
           {
-            for (long t = -r; t <= r; t++)
+            sum += kernel[t + r] * row[std::min(std::max(a + t, 0L), n - 1)];
+          }
+          return sum;
+        };
+        const long interiorEnd = n - r;  // outputs [r, n - r) need no clamping
+        long a = 0;
+        for (; a < std::min(r, n); a++)
+        {
+          target[a] = clampedTap(a);
+        }
+        for (; a + kRowBlock <= interiorEnd; a += kRowBlock)
+        {
+          float sum[kRowBlock] = {};
+          for (long t = -r; t <= r; t++)
+          {
+            const float w = kernel[t + r];
+            const float* source = row + a + t;
+            for (long c = 0; c < kRowBlock; c++)
             {
-              sum += kernel[t + r] * row[a + t];
+              sum[c] += w * source[c];
             }
           }
-          else
-          {
-            for (long t = -r; t <= r; t++)
-            {
-              sum += kernel[t + r] * row[std::min(std::max(a + t, 0L), n - 1)];
-            }
-          }
-          target[a] = sum;
+          std::copy(sum, sum + kRowBlock, target + a);
+        }
+        for (; a < n; a++)
+        {
+          target[a] = clampedTap(a);
         }
       });
       return;

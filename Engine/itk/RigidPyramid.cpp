@@ -1,0 +1,333 @@
+// The default rigid stage: a coarse-to-fine descent on block-averaged copies of both images
+// (the CT is brought to about the level's spacing before anything is sampled), a fixed sample
+// budget per level and a regular-step descent that halves its step when it overshoots.
+#include "Exception.h"
+#include "RigidSteps.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+
+namespace disc
+{
+  namespace rigid
+  {
+    namespace
+    {
+      using Samples = Metric::FixedSampledPointSetType;
+      using Parameters = Transform::ParametersType;
+
+      constexpr double kInitialStepShare = 0.5;    // of the level's spacing
+      constexpr double kMinimumStepShare = 0.02;   // the level has converged below this step
+      constexpr double kMaskedShare = 0.5;         // a block is in the mask if this share of it is
+
+      // The level's copy of the images and the fixed samples.
+      struct Level
+      {
+        double spacingMm = 0;
+        ItkImage::Pointer fixed;
+        ItkImage::Pointer moving;
+        Samples::Pointer samples;
+        double sampleRadius = 0;  // RMS distance of the samples from the rotation centre, mm
+      };
+
+      using Blocks = std::array<int, 3>;
+
+      Blocks BlockFactors(const Geometry& geometry, double targetMm)
+      {
+        Blocks f{};
+        for (int a = 0; a < 3; a++)
+        {
+          f[a] = std::max(1, static_cast<int>(std::lround(targetMm / geometry.spacing[a])));
+          f[a] = std::min(f[a], geometry.size[a]);
+        }
+        return f;
+      }
+
+      // The grid of whole blocks, each coarse voxel centred on its block.
+      Geometry BlockGeometry(const Geometry& geometry, const Blocks& f)
+      {
+        Geometry coarse = geometry;
+        Vec3 shift{};
+        for (int a = 0; a < 3; a++)
+        {
+          coarse.size[a] = geometry.size[a] / f[a];
+          coarse.spacing[a] = geometry.spacing[a] * f[a];
+          shift[a] = 0.5 * (f[a] - 1) * geometry.spacing[a];
+        }
+        const Vec3 lps = geometry.AxesToLps(shift);
+        for (int a = 0; a < 3; a++)
+        {
+          coarse.origin[a] += lps[a];
+        }
+        return coarse;
+      }
+
+      // Calls add(fine index, coarse index) for every voxel of every whole block.
+      template <typename Add>
+      void ForEachBlockVoxel(const Geometry& fine, const Geometry& coarse, const Blocks& f, const Add& add)
+      {
+        for (int k = 0; k < coarse.size[2] * f[2]; k++)
+        {
+          for (int j = 0; j < coarse.size[1] * f[1]; j++)
+          {
+            const size_t fineRow = fine.Index(0, j, k);
+            const size_t coarseRow = coarse.Index(0, j / f[1], k / f[2]);
+            for (int i = 0; i < coarse.size[0] * f[0]; i++)
+            {
+              add(fineRow + i, coarseRow + i / f[0]);
+            }
+          }
+        }
+      }
+
+      // Block means of the image clamped to `window`.
+      Image BlockMeans(const Image& image, const Blocks& f, const Window& window)
+      {
+        Image coarse(BlockGeometry(image.geometry, f), 0.0f);
+        std::vector<double> sums(coarse.voxels.size(), 0.0);
+        ForEachBlockVoxel(image.geometry, coarse.geometry, f, [&](size_t fine, size_t c) {
+          sums[c] += std::clamp(image.voxels[fine], window[0], window[1]);
+        });
+        const double inverse = 1.0 / (f[0] * f[1] * f[2]);
+        for (size_t c = 0; c < sums.size(); c++)
+        {
+          coarse.voxels[c] = static_cast<float>(sums[c] * inverse);
+        }
+        return coarse;
+      }
+
+      // The coarse voxels whose block lies mostly inside the mask (all of them without one).
+      std::vector<size_t> MaskedVoxels(const Mask* mask, const Geometry& fine, const Geometry& coarse,
+                                       const Blocks& f)
+      {
+        std::vector<size_t> voxels;
+        if (!mask)
+        {
+          voxels.resize(coarse.VoxelCount());
+          std::iota(voxels.begin(), voxels.end(), size_t{0});
+          return voxels;
+        }
+        std::vector<int> inside(coarse.VoxelCount(), 0);
+        ForEachBlockVoxel(fine, coarse, f, [&](size_t v, size_t c) { inside[c] += mask->voxels[v] ? 1 : 0; });
+        const double needed = kMaskedShare * f[0] * f[1] * f[2];
+        for (size_t c = 0; c < inside.size(); c++)
+        {
+          if (inside[c] >= needed)
+          {
+            voxels.push_back(c);
+          }
+        }
+        return voxels;
+      }
+
+      // At most `budget` of the masked voxels, drawn without repetition, each moved by a random
+      // offset within its voxel (so the samples do not line up with either grid).
+      Samples::Pointer DrawSamples(std::vector<size_t> voxels, const Geometry& grid, int budget,
+                                   const Vec3& centre, std::mt19937& random, double& radius)
+      {
+        const size_t count = std::min(voxels.size(), static_cast<size_t>(budget));
+        for (size_t n = 0; n < count; n++)
+        {
+          std::uniform_int_distribution<size_t> pick(n, voxels.size() - 1);
+          std::swap(voxels[n], voxels[pick(random)]);
+        }
+        std::uniform_real_distribution<double> jitter(-0.5, 0.5);
+        auto samples = Samples::New();
+        samples->Initialize();
+        double sumSquares = 0;
+        const size_t perSlice = static_cast<size_t>(grid.size[0]) * grid.size[1];
+        for (size_t n = 0; n < count; n++)
+        {
+          const size_t v = voxels[n];
+          const Vec3 index{{static_cast<double>(v % grid.size[0]) + jitter(random),
+                            static_cast<double>((v / grid.size[0]) % grid.size[1]) + jitter(random),
+                            static_cast<double>(v / perSlice) + jitter(random)}};
+          const Vec3 p = grid.IndexToPoint(index);
+          Samples::PointType point;
+          for (unsigned a = 0; a < 3; a++)
+          {
+            point[a] = p[a];
+            sumSquares += (p[a] - centre[a]) * (p[a] - centre[a]);
+          }
+          samples->SetPoint(static_cast<Samples::PointIdentifier>(n), point);
+        }
+        radius = count > 0 ? std::sqrt(sumSquares / count) : 0.0;
+        return samples;
+      }
+
+      std::vector<Level> MakeLevels(const Inputs& inputs, const RigidParams& params, const Vec3& centre)
+      {
+        std::mt19937 random(kSamplingSeed);
+        std::vector<Level> levels(params.levels);
+        for (int l = 0; l < params.levels; l++)
+        {
+          Level& level = levels[l];
+          level.spacingMm = params.finestSpacingMm * std::pow(2.0, params.levels - 1 - l);
+          const Blocks fixedBlocks = BlockFactors(inputs.fixed.geometry, level.spacingMm);
+          const Image fixed = BlockMeans(inputs.fixed, fixedBlocks, inputs.fixedWindow);
+          level.fixed = ToItk(fixed);
+          level.moving = ToItk(BlockMeans(*inputs.moving, BlockFactors(inputs.moving->geometry, level.spacingMm),
+                                          inputs.movingWindow));
+          level.samples = DrawSamples(MaskedVoxels(inputs.mask, inputs.fixed.geometry, fixed.geometry, fixedBlocks),
+                                      fixed.geometry, params.samplesPerLevel, centre, random, level.sampleRadius);
+        }
+        return levels;
+      }
+
+      Metric::Pointer MakeMetric(const Level& level, const Transform::Pointer& transform, int bins)
+      {
+        auto metric = Metric::New();
+        metric->SetNumberOfHistogramBins(bins);
+        metric->SetUseMovingImageGradientFilter(false);
+        metric->SetUseFixedImageGradientFilter(false);
+        metric->SetFixedImage(level.fixed);
+        metric->SetMovingImage(level.moving);
+        metric->SetMovingTransform(transform);
+        metric->SetFixedSampledPointSet(level.samples);
+        metric->SetUseSampledPointSet(true);
+        metric->Initialize();
+        return metric;
+      }
+
+      // The metric's value and descent direction at the transform's parameters; +inf where it
+      // cannot be evaluated.
+      double Evaluate(const Metric::Pointer& metric, Metric::DerivativeType* derivative)
+      {
+        try
+        {
+          if (derivative)
+          {
+            double value = 0;
+            metric->GetValueAndDerivative(value, *derivative);
+            return value;
+          }
+          return metric->GetValue();
+        }
+        catch (const itk::ExceptionObject&)
+        {
+          return std::numeric_limits<double>::infinity();
+        }
+      }
+
+      // The step along `descent` (versor part first, then translation, as the transform's
+      // parameters) preconditioned so that each parameter moves the samples about as far per
+      // unit, then scaled so that the samples move by about `stepMm`.
+      Metric::DerivativeType ScaledStep(const Metric::DerivativeType& descent, double radius, double stepMm)
+      {
+        Metric::DerivativeType step(descent.Size());
+        double rotation = 0, translation = 0;
+        for (unsigned p = 0; p < 3; p++)
+        {
+          step[p] = descent[p] / (radius * radius);
+          step[p + 3] = descent[p + 3];
+          rotation += step[p] * step[p];
+          translation += step[p + 3] * step[p + 3];
+        }
+        const double shift = radius * std::sqrt(rotation) + std::sqrt(translation);
+        for (unsigned p = 0; p < 6; p++)
+        {
+          step[p] = shift > 0 ? step[p] * stepMm / shift : 0.0;
+        }
+        return step;
+      }
+
+      double Dot(const Metric::DerivativeType& a, const Metric::DerivativeType& b)
+      {
+        double sum = 0;
+        for (unsigned p = 0; p < a.Size(); p++)
+        {
+          sum += a[p] * b[p];
+        }
+        return sum;
+      }
+
+      // One level: steps of `step` mm while the metric improves, half the step after an
+      // overshoot (the metric got worse, or the direction turned back), until the step is below
+      // kMinimumStepShare of the level's spacing or the iteration cap.
+      double DescendLevel(const Level& level, int levelIndex, const Transform::Pointer& transform,
+                          const RigidParams& params, const RigidObservers& observers,
+                          const std::vector<double>& levelWeight, int& iterations)
+      {
+        const Metric::Pointer metric = MakeMetric(level, transform, params.histogramBins);
+        const double radius = std::max(level.sampleRadius, level.spacingMm);
+        Metric::DerivativeType descent, candidate;
+        double value = Evaluate(metric, &descent);
+        if (!(value < std::numeric_limits<double>::infinity()))
+        {
+          throw Exception(ErrorKind::BadInput, "rigid registration failed: no overlap at level " +
+                                                 std::to_string(levelIndex));
+        }
+        Parameters best = transform->GetParameters();
+        Metric::DerivativeType previousStep;
+        double stepMm = kInitialStepShare * level.spacingMm;
+        iterations = 0;
+        while (iterations < params.iterationsPerLevel && stepMm >= kMinimumStepShare * level.spacingMm)
+        {
+          const Metric::DerivativeType step = ScaledStep(descent, radius, stepMm);
+          transform->UpdateTransformParameters(step);
+          const double next = Evaluate(metric, &candidate);
+          iterations++;
+          if (next < value)
+          {
+            const bool turned = previousStep.Size() == step.Size() && Dot(step, previousStep) < 0;
+            best = transform->GetParameters();
+            value = next;
+            descent = candidate;
+            previousStep = step;
+            stepMm *= turned ? 0.5 : 1.0;
+          }
+          else
+          {
+            transform->SetParameters(best);
+            stepMm *= 0.5;
+          }
+          if (Cancelled(observers))
+          {
+            break;
+          }
+          ReportProgress(observers, levelWeight, levelIndex, iterations, params.iterationsPerLevel);
+        }
+        transform->SetParameters(best);
+        return value;
+      }
+    }
+
+    RigidResult RegisterOnPyramid(const Inputs& inputs, const RigidParams& params, const RigidObservers& observers)
+    {
+      const Vec3 centre = RotationCentre(inputs);
+      const std::vector<Level> levels = MakeLevels(inputs, params, centre);
+      // Progress weighs each level by its samples.
+      std::vector<double> levelWeight;
+      for (const Level& level : levels)
+      {
+        levelWeight.push_back(std::max<double>(1, level.samples->GetNumberOfPoints()));
+      }
+
+      RigidResult result;
+      const Transform::Pointer transform = StartingTransform(centre, {{0, 0, 0}});
+      {
+        const Metric::Pointer coarse = MakeMetric(levels[0], transform, params.histogramBins);
+        const Vec3 translation = ChooseStartTranslation(
+          inputs,
+          [&](const Vec3& t) {
+            transform->SetTranslation(Transform::OutputVectorType(t.data()));
+            return Evaluate(coarse, nullptr);
+          },
+          observers, result.initialization);
+        transform->SetTranslation(Transform::OutputVectorType(translation.data()));
+      }
+      for (size_t l = 0; l < levels.size() && !Cancelled(observers); l++)
+      {
+        int iterations = 0;
+        result.metricValue =
+          DescendLevel(levels[l], static_cast<int>(l), transform, params, observers, levelWeight, iterations);
+        result.iterationsPerLevel.push_back(iterations);
+      }
+      result.transform = FromItkTransform(*transform);
+      return result;
+    }
+  }
+}
