@@ -9,6 +9,7 @@
 #include <limits>
 #include <numeric>
 #include <random>
+#include <sstream>
 
 namespace disc
 {
@@ -65,19 +66,31 @@ namespace disc
         return coarse;
       }
 
-      // Calls add(fine index, coarse index) for every voxel of every whole block.
-      template <typename Add>
-      void ForEachBlockVoxel(const Geometry& fine, const Geometry& coarse, const Blocks& f, const Add& add)
+      // value(sum over its block of voxel(fine index)) for every coarse voxel, slices in parallel.
+      template <typename Voxel, typename Store>
+      void ForEachBlock(const Geometry& fine, const Geometry& coarse, const Blocks& f, const Voxel& voxel,
+                        const Store& store)
       {
-        for (int k = 0; k < coarse.size[2] * f[2]; k++)
+#pragma omp parallel for schedule(static)
+        for (int ck = 0; ck < coarse.size[2]; ck++)
         {
-          for (int j = 0; j < coarse.size[1] * f[1]; j++)
+          for (int cj = 0; cj < coarse.size[1]; cj++)
           {
-            const size_t fineRow = fine.Index(0, j, k);
-            const size_t coarseRow = coarse.Index(0, j / f[1], k / f[2]);
-            for (int i = 0; i < coarse.size[0] * f[0]; i++)
+            for (int ci = 0; ci < coarse.size[0]; ci++)
             {
-              add(fineRow + i, coarseRow + i / f[0]);
+              double sum = 0;
+              for (int k = ck * f[2]; k < (ck + 1) * f[2]; k++)
+              {
+                for (int j = cj * f[1]; j < (cj + 1) * f[1]; j++)
+                {
+                  const size_t row = fine.Index(ci * f[0], j, k);
+                  for (int i = 0; i < f[0]; i++)
+                  {
+                    sum += voxel(row + i);
+                  }
+                }
+              }
+              store(coarse.Index(ci, cj, ck), sum);
             }
           }
         }
@@ -87,15 +100,11 @@ namespace disc
       Image BlockMeans(const Image& image, const Blocks& f, const Window& window)
       {
         Image coarse(BlockGeometry(image.geometry, f), 0.0f);
-        std::vector<double> sums(coarse.voxels.size(), 0.0);
-        ForEachBlockVoxel(image.geometry, coarse.geometry, f, [&](size_t fine, size_t c) {
-          sums[c] += std::clamp(image.voxels[fine], window[0], window[1]);
-        });
         const double inverse = 1.0 / (f[0] * f[1] * f[2]);
-        for (size_t c = 0; c < sums.size(); c++)
-        {
-          coarse.voxels[c] = static_cast<float>(sums[c] * inverse);
-        }
+        ForEachBlock(
+          image.geometry, coarse.geometry, f,
+          [&](size_t v) { return static_cast<double>(std::clamp(image.voxels[v], window[0], window[1])); },
+          [&](size_t c, double sum) { coarse.voxels[c] = static_cast<float>(sum * inverse); });
         return coarse;
       }
 
@@ -110,12 +119,14 @@ namespace disc
           std::iota(voxels.begin(), voxels.end(), size_t{0});
           return voxels;
         }
-        std::vector<int> inside(coarse.VoxelCount(), 0);
-        ForEachBlockVoxel(fine, coarse, f, [&](size_t v, size_t c) { inside[c] += mask->voxels[v] ? 1 : 0; });
+        std::vector<uint8_t> inside(coarse.VoxelCount(), 0);
         const double needed = kMaskedShare * f[0] * f[1] * f[2];
+        ForEachBlock(
+          fine, coarse, f, [&](size_t v) { return mask->voxels[v] ? 1.0 : 0.0; },
+          [&](size_t c, double sum) { inside[c] = sum >= needed ? 1 : 0; });
         for (size_t c = 0; c < inside.size(); c++)
         {
-          if (inside[c] >= needed)
+          if (inside[c])
           {
             voxels.push_back(c);
           }
@@ -319,12 +330,17 @@ namespace disc
           observers, result.initialization);
         transform->SetTranslation(Transform::OutputVectorType(translation.data()));
       }
+
       for (size_t l = 0; l < levels.size() && !Cancelled(observers); l++)
       {
         int iterations = 0;
         result.metricValue =
           DescendLevel(levels[l], static_cast<int>(l), transform, params, observers, levelWeight, iterations);
         result.iterationsPerLevel.push_back(iterations);
+        std::ostringstream line;
+        line << "rigid level " << l << ": " << levels[l].spacingMm << " mm, " << levels[l].samples->GetNumberOfPoints()
+             << " samples, " << iterations << " iterations, MI " << result.metricValue;
+        Log(observers, line.str());
       }
       result.transform = FromItkTransform(*transform);
       return result;

@@ -131,6 +131,12 @@ TEST(Params, DefaultsAreValidAndBadValuesNameTheParameter)
     EXPECT_NE(std::string(e.what()).find("Levels"), std::string::npos);
   }
   p = RegistrationParams();
+  p.rigid.samplesPerLevel = 10;
+  EXPECT_THROW(p.Validate(), Exception);
+  p = RegistrationParams();
+  p.rigid.finestSpacingMm = 0;
+  EXPECT_THROW(p.Validate(), Exception);
+  p = RegistrationParams();
   p.aMin = 2;
   p.aMax = 1;
   EXPECT_THROW(p.Validate(), Exception);

@@ -59,6 +59,39 @@ namespace disc
     EXPECT_LE(fractions.back(), 1.0);
   }
 
+  TEST(RigidRegistration, PreviousFullResolutionStageStillRecoversThePose)
+  {
+    const RigidTransform pose = Pose({{4, -9, 15}}, {{0.3, 0.2, 0.932738}}, 6);
+    const Pair pair = MakePair(pose);
+    RigidParams params = TestParams();
+    params.fullResolution = true;
+    const RigidResult result = RegisterRigid(pair.cbct, nullptr, pair.ct, params, {});
+
+    EXPECT_LT(MaxCornerDistance(result.transform, pose, pair.cbct.geometry), 1.0);
+    EXPECT_EQ(result.iterationsPerLevel.size(), 3u);
+  }
+
+  TEST(RigidRegistration, PyramidLevelsFollowTheFinestSpacingAndTheSampleBudget)
+  {
+    // A CT four times finer than the CBCT along x (block-averaged per axis) and a small sample
+    // budget must still find the pose; a two-level pyramid reports two levels.
+    const RigidTransform pose = Pose({{-6, 8, -5}}, {{0, 0.6, 0.8}}, 5);
+    Pair pair = MakePair(pose);
+    Geometry fine = pair.ct.geometry;
+    fine.size[0] *= 4;
+    fine.spacing[0] /= 4;
+    fine.origin[0] -= 1.5 * fine.spacing[0];
+    pair.ct = SamplePhantom(fine, {{0, 0, 0}}, pose);
+    RigidParams params = TestParams();
+    params.levels = 2;
+    params.finestSpacingMm = 3.0;
+    params.samplesPerLevel = 2000;
+    const RigidResult result = RegisterRigid(pair.cbct, nullptr, pair.ct, params, {});
+
+    EXPECT_LT(MaxCornerDistance(result.transform, pose, pair.cbct.geometry), 1.5);
+    EXPECT_EQ(result.iterationsPerLevel.size(), 2u);
+  }
+
   TEST(RigidRegistration, RecoversPoseBetweenFramesFarApart)
   {
     const RigidTransform pose = Pose({{260, -140, 415}}, {{0.8, 0.0, 0.6}}, -5);
