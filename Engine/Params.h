@@ -34,9 +34,9 @@ namespace disc
     int iterationsPerLevel = 200;  // the cap of each level
     int histogramBins = 50;
     // The default method runs every level on block-averaged copies of both images with a fixed
-    // sample budget; fullResolution restores the previous stage (ITK's schedule on the
+    // sample budget; pyramid = false restores the previous stage (ITK's schedule on the
     // full-resolution images, samplingFraction of their voxels, a line-search descent).
-    bool fullResolution = false;
+    bool pyramid = true;
     double finestSpacingMm = 2.0;  // pyramid: spacing of the finest level
     int samplesPerLevel = 10000;   // pyramid: fixed-image samples per level
     double samplingFraction = 0.05;  // full resolution: share of the voxels sampled

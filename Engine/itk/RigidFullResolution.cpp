@@ -1,4 +1,4 @@
-// The previous rigid stage (RigidParams::fullResolution): ITK's ImageRegistrationMethodv4 on the
+// The previous rigid stage (RigidParams::pyramid off): ITK's ImageRegistrationMethodv4 on the
 // full-resolution images, shrinking and smoothing the fixed image per level, a share of its
 // voxels sampled, gradient descent with a line search.
 #include "Exception.h"
@@ -111,7 +111,7 @@ namespace disc
     }
 
     RigidResult RegisterFullResolution(const Inputs& inputs, const RigidParams& params,
-                                       const RigidObservers& observers)
+                                       const RunContext& context)
     {
       auto fixed = ToItk(Clamped(inputs.fixed, inputs.fixedWindow[0], inputs.fixedWindow[1]));
       auto moving = ToItk(Clamped(*inputs.moving, inputs.movingWindow[0], inputs.movingWindow[1]));
@@ -132,7 +132,7 @@ namespace disc
         [&](const Vec3& t) {
           return StartingMetric(coarseFixed, moving, mask, StartingTransform(centre, t), params.histogramBins);
         },
-        observers, result.initialization);
+        context, result.initialization);
       const Transform::Pointer transform = StartingTransform(centre, translation);
 
       auto metric = Metric::New();
@@ -178,12 +178,12 @@ namespace disc
       optimizer->AddObserver(itk::IterationEvent(), [&](const itk::EventObject&) {
         const int iteration = static_cast<int>(optimizer->GetCurrentIteration()) + 1;
         result.iterationsPerLevel.back() = iteration;
-        if (Cancelled(observers))
+        if (context.IsCancelled())
         {
           optimizer->StopOptimization();
           return;
         }
-        ReportProgress(observers, levelWeight, static_cast<int>(method->GetCurrentLevel()), iteration,
+        ReportProgress(context, levelWeight, static_cast<int>(method->GetCurrentLevel()), iteration,
                        params.iterationsPerLevel);
       });
 

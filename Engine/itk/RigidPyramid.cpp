@@ -259,7 +259,7 @@ namespace disc
       // overshoot (the metric got worse, or the direction turned back), until the step is below
       // kMinimumStepShare of the level's spacing or the iteration cap.
       double DescendLevel(const Level& level, int levelIndex, const Transform::Pointer& transform,
-                          const RigidParams& params, const RigidObservers& observers,
+                          const RigidParams& params, const RunContext& context,
                           const std::vector<double>& levelWeight, int& iterations)
       {
         const Metric::Pointer metric = MakeMetric(level, transform, params.histogramBins);
@@ -295,18 +295,18 @@ namespace disc
             transform->SetParameters(best);
             stepMm *= 0.5;
           }
-          if (Cancelled(observers))
+          if (context.IsCancelled())
           {
             break;
           }
-          ReportProgress(observers, levelWeight, levelIndex, iterations, params.iterationsPerLevel);
+          ReportProgress(context, levelWeight, levelIndex, iterations, params.iterationsPerLevel);
         }
         transform->SetParameters(best);
         return value;
       }
     }
 
-    RigidResult RegisterOnPyramid(const Inputs& inputs, const RigidParams& params, const RigidObservers& observers)
+    RigidResult RegisterOnPyramid(const Inputs& inputs, const RigidParams& params, const RunContext& context)
     {
       const Vec3 centre = RotationCentre(inputs);
       const std::vector<Level> levels = MakeLevels(inputs, params, centre);
@@ -327,20 +327,20 @@ namespace disc
             transform->SetTranslation(Transform::OutputVectorType(t.data()));
             return Evaluate(coarse, nullptr);
           },
-          observers, result.initialization);
+          context, result.initialization);
         transform->SetTranslation(Transform::OutputVectorType(translation.data()));
       }
 
-      for (size_t l = 0; l < levels.size() && !Cancelled(observers); l++)
+      for (size_t l = 0; l < levels.size() && !context.IsCancelled(); l++)
       {
         int iterations = 0;
         result.metricValue =
-          DescendLevel(levels[l], static_cast<int>(l), transform, params, observers, levelWeight, iterations);
+          DescendLevel(levels[l], static_cast<int>(l), transform, params, context, levelWeight, iterations);
         result.iterationsPerLevel.push_back(iterations);
         std::ostringstream line;
         line << "rigid level " << l << ": " << levels[l].spacingMm << " mm, " << levels[l].samples->GetNumberOfPoints()
              << " samples, " << iterations << " iterations, MI " << result.metricValue;
-        Log(observers, line.str());
+        context.Log(LogLevel::Info, line.str());
       }
       result.transform = FromItkTransform(*transform);
       return result;

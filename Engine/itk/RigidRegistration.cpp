@@ -2,6 +2,7 @@
 
 #include "Exception.h"
 #include "ImageStatistics.h"
+#include "IndexBox.h"
 #include "RigidSteps.h"
 
 #include <chrono>
@@ -58,7 +59,7 @@ namespace disc
     }
 
     Vec3 ChooseStartTranslation(const Inputs& inputs, const StartMetric& metric,
-                                const RigidObservers& observers, std::string& initialization)
+                                const RunContext& context, std::string& initialization)
     {
       const Vec3 fixedCentroid = RotationCentre(inputs);
       const Vec3 movingCentroid =
@@ -90,7 +91,7 @@ namespace disc
         std::ostringstream line;
         line << "rigid start " << candidate.name << ": translation " << candidate.translation[0] << ", "
              << candidate.translation[1] << ", " << candidate.translation[2] << " mm, MI " << value;
-        Log(observers, line.str());
+        context.Log(LogLevel::Info, line.str());
       }
       // Gradient descent has a capture range of a few voxels of the coarsest level; set-up errors
       // of a few centimetres are found by a search on a grid of translations around the best start.
@@ -110,7 +111,7 @@ namespace disc
       std::ostringstream line;
       line << "rigid start after the translation search: " << bestTranslation[0] << ", " << bestTranslation[1]
            << ", " << bestTranslation[2] << " mm, MI " << best;
-      Log(observers, line.str());
+      context.Log(LogLevel::Info, line.str());
       if (!(best < std::numeric_limits<double>::infinity()))
       {
         throw Exception(ErrorKind::BadInput,
@@ -146,26 +147,9 @@ namespace disc
       return out;
     }
 
-    bool Cancelled(const RigidObservers& observers)
-    {
-      return observers.cancel && observers.cancel->load();
-    }
-
-    void Log(const RigidObservers& observers, const std::string& message)
-    {
-      if (observers.log)
-      {
-        observers.log(LogLevel::Info, message);
-      }
-    }
-
-    void ReportProgress(const RigidObservers& observers, const std::vector<double>& levelWeight, int level,
+    void ReportProgress(const RunContext& context, const std::vector<double>& levelWeight, int level,
                         int iteration, int iterationCap)
     {
-      if (!observers.progress)
-      {
-        return;
-      }
       double total = 0, done = 0;
       for (size_t l = 0; l < levelWeight.size(); l++)
       {
@@ -173,19 +157,19 @@ namespace disc
         done += static_cast<int>(l) < level ? levelWeight[l] : 0.0;
       }
       done += levelWeight[level] * std::min(1.0, static_cast<double>(iteration) / iterationCap);
-      observers.progress(done / total, level, iteration);
+      context.Report(Stage::Rigid, done / total, level, iteration);
     }
   }
 
   RigidResult RegisterRigid(const Image& fixed, const Mask* fixedMask, const Image& moving,
-                            const RigidParams& params, const RigidObservers& observers)
+                            const RigidParams& params, const RunContext& context)
   {
     const auto start = std::chrono::steady_clock::now();
     rigid::Inputs inputs;
     rigid::PrepareInputs(fixed, fixedMask, moving, inputs);
-    RigidResult result = params.fullResolution ? rigid::RegisterFullResolution(inputs, params, observers)
-                                               : rigid::RegisterOnPyramid(inputs, params, observers);
-    if (rigid::Cancelled(observers))
+    RigidResult result = params.pyramid ? rigid::RegisterOnPyramid(inputs, params, context)
+                                        : rigid::RegisterFullResolution(inputs, params, context);
+    if (context.IsCancelled())
     {
       throw Exception(ErrorKind::Cancelled, "cancelled during the rigid registration");
     }
@@ -195,7 +179,7 @@ namespace disc
          << ", " << result.transform.translation[1] << ", " << result.transform.translation[2]
          << " mm, rotation " << result.transform.RotationAngleDegrees() << " deg, MI " << result.metricValue
          << ", " << result.seconds << " s";
-    rigid::Log(observers, line.str());
+    context.Log(LogLevel::Info, line.str());
     return result;
   }
 }

@@ -49,7 +49,7 @@ namespace disc
     // beyond the descent's capture range). Names the chosen candidate in `initialization`;
     // throws BadInput when no start can be evaluated.
     Vec3 ChooseStartTranslation(const Inputs& inputs, const StartMetric& metric,
-                                const RigidObservers& observers, std::string& initialization);
+                                const RunContext& context, std::string& initialization);
 
     // The rotation centre of every start: the fixed image's body centroid.
     Vec3 RotationCentre(const Inputs& inputs);
@@ -57,18 +57,16 @@ namespace disc
     Transform::Pointer StartingTransform(const Vec3& centre, const Vec3& translation);
     RigidTransform FromItkTransform(const Transform& transform);
 
-    bool Cancelled(const RigidObservers& observers);
-    void Log(const RigidObservers& observers, const std::string& message);
 
     // Progress of a level's iteration, each level weighted by `levelWeight` (its share of the work).
-    void ReportProgress(const RigidObservers& observers, const std::vector<double>& levelWeight, int level,
+    void ReportProgress(const RunContext& context, const std::vector<double>& levelWeight, int level,
                         int iteration, int iterationCap);
 
     // The previous stage: ITK's multi-resolution method on the full-resolution images.
     RigidResult RegisterFullResolution(const Inputs& inputs, const RigidParams& params,
-                                       const RigidObservers& observers);
+                                       const RunContext& context);
     // The default stage: every level on block-averaged copies of both images.
     RigidResult RegisterOnPyramid(const Inputs& inputs, const RigidParams& params,
-                                  const RigidObservers& observers);
+                                  const RunContext& context);
   }
 }
