@@ -21,7 +21,8 @@ namespace disc
       using Parameters = Transform::ParametersType;
 
       constexpr double kInitialStepShare = 0.5;    // of the level's spacing
-      constexpr double kMinimumStepShare = 0.02;   // the level has converged below this step
+      constexpr double kMinimumStepShare = 0.002;  // the level has converged below this step
+      constexpr double kGrowth = 1.5;              // of the step after a success that kept its direction
       constexpr double kMaskedShare = 0.5;         // a block is in the mask if this share of it is
 
       // The level's copy of the images and the fixed samples.
@@ -256,8 +257,11 @@ namespace disc
       }
 
       // One level: steps of `step` mm while the metric improves, half the step after an
-      // overshoot (the metric got worse, or the direction turned back), until the step is below
-      // kMinimumStepShare of the level's spacing or the iteration cap.
+      // overshoot (the metric got worse, or the direction turned back) and 1.5 times it (up to
+      // the first step) after a success that kept its direction, until the step is below
+      // kMinimumStepShare of the level's spacing or the iteration cap. The translation's
+      // gradient is noisier than the rotation's: without the regrowth a few overshoots in
+      // translation left the rotation short by a degree or two (the unit tests' poses).
       double DescendLevel(const Level& level, int levelIndex, const Transform::Pointer& transform,
                           const RigidParams& params, const RunContext& context,
                           const std::vector<double>& levelWeight, int& iterations)
@@ -273,7 +277,8 @@ namespace disc
         }
         Parameters best = transform->GetParameters();
         Metric::DerivativeType previousStep;
-        double stepMm = kInitialStepShare * level.spacingMm;
+        const double maxStepMm = kInitialStepShare * level.spacingMm;
+        double stepMm = maxStepMm;
         iterations = 0;
         while (iterations < params.iterationsPerLevel && stepMm >= kMinimumStepShare * level.spacingMm)
         {
@@ -288,7 +293,7 @@ namespace disc
             value = next;
             descent = candidate;
             previousStep = step;
-            stepMm *= turned ? 0.5 : 1.0;
+            stepMm = turned ? 0.5 * stepMm : std::min(kGrowth * stepMm, maxStepMm);
           }
           else
           {
