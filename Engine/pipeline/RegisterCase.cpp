@@ -38,23 +38,6 @@ namespace disc
       return count;
     }
 
-    Mask RigidMetricMask(const Mask& fov)
-    {
-      const Vec3& spacing = fov.geometry.spacing;
-      const double margin[3] = {kRigidMarginInPlane, kRigidMarginInPlane, kRigidMarginAlongSlices};
-      std::array<int, 3> radius{};
-      for (int a = 0; a < 3; a++)
-      {
-        radius[a] = static_cast<int>(std::lround(margin[a] / spacing[a]));
-      }
-      Mask inner = ErodeBox(fov, radius);
-      if (CountSet(inner) < kMinimumRigidShare * CountSet(fov))
-      {
-        return fov;
-      }
-      return inner;
-    }
-
     // Voxels kept around the valid box, so that the field's smoothing sees its neighbourhood.
     constexpr int kDeformableMargin = 4;
 
@@ -169,6 +152,23 @@ namespace disc
   DisplacementField CaseResult::CompositeField() const
   {
     return ComposeRigidAfterField(rigid.transform, registration.field);
+  }
+
+  Mask RigidMetricMask(const Mask& fov)
+  {
+    const Vec3& spacing = fov.geometry.spacing;
+    const double margin[3] = {kRigidMarginInPlane, kRigidMarginInPlane, kRigidMarginAlongSlices};
+    std::array<int, 3> radius{};
+    for (int a = 0; a < 3; a++)
+    {
+      radius[a] = static_cast<int>(std::lround(margin[a] / spacing[a]));
+    }
+    Mask inner = ErodeBox(fov, radius);
+    if (CountSet(inner) < kMinimumRigidShare * CountSet(fov))
+    {
+      return fov;
+    }
+    return inner;
   }
 
   CaseResult RegisterCase(const CaseInput& input, const RunContext& context)

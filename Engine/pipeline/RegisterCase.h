@@ -48,6 +48,9 @@ namespace disc
     DisplacementField CompositeField() const;
   };
 
+  // The part of the CBCT field of view the rigid metric sees (the margins above).
+  Mask RigidMetricMask(const Mask& fov);
+
   // Throws Exception: BadParameter when input.params.Validate() does, BadInput for unusable
   // geometry or when CT and CBCT do not overlap, Device when the requested back end cannot run,
   // Cancelled once the context's flag is raised.

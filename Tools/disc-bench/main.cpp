@@ -6,6 +6,7 @@
 #include "JsonWriter.h"
 #include "KernelBandwidth.h"
 #include "OutsideLevels.h"
+#include "PipelineBench.h"
 
 #include "Exception.h"
 #include "NumberOption.h"
@@ -39,6 +40,8 @@ namespace
     bool cuda = true;
     std::vector<int> itkIterations;  // per level, coarsest first; default: CUDA demons' counts
     std::string json;
+    bool pipeline = false;  // the use case stage by stage instead of the engine benchmark
+    PipelineOptions pipelineOptions;
   };
 
   std::array<int, 3> ParseSize(const std::string& text)
@@ -98,6 +101,22 @@ namespace
           o.itkIterations.push_back(cli::ParseInt(arg, item, 1));
         }
       }
+      else if (arg == "--pipeline")
+      {
+        o.pipeline = true;
+      }
+      else if (arg == "--seeds")
+      {
+        o.pipelineOptions.seeds = cli::ParseInt(arg, value(), 1);
+      }
+      else if (arg == "--ct-size")
+      {
+        o.pipelineOptions.ctSize = ParseSize(value());
+      }
+      else if (arg == "--pipeline-deformable")
+      {
+        o.pipelineOptions.deformable = true;
+      }
       else if (arg == "--json")
       {
         o.json = value();
@@ -106,7 +125,9 @@ namespace
       {
         std::cout << "disc-bench [--sizes 256x256x68,512x512x136] [--repeat 3]\n"
                      "           [--cpu-max-voxels 5000000] [--threads N] [--json FILE]\n"
-                     "           [--no-cuda] [--itk-iterations 300,11 (coarsest first)]\n";
+                     "           [--no-cuda] [--itk-iterations 300,11 (coarsest first)]\n"
+                     "disc-bench --pipeline [--seeds 3] [--ct-size 512x512x80] [--pipeline-deformable]\n"
+                     "           [--threads N] [--json FILE]\n";
         std::exit(0);
       }
       else
@@ -177,14 +198,8 @@ int main(int argc, char** argv)
 {
   try
   {
-    const Options options = ParseOptions(argc, argv);
-    std::string reason = "none (--no-cuda)";
-    if (options.cuda && !CudaDeviceUsable(reason))
-    {
-      throw Exception(ErrorKind::Device, "disc-bench needs a CUDA device (or --no-cuda): " + reason);
-    }
-    std::cout << "device: " << reason << "\n";
-
+    Options options = ParseOptions(argc, argv);
+    options.pipelineOptions.threads = options.threads;
     std::ofstream jsonFile;
     if (!options.json.empty())
     {
@@ -196,6 +211,23 @@ int main(int argc, char** argv)
     }
     JsonWriter json(jsonFile);
     json.BeginObject();
+    if (options.pipeline)
+    {
+#if defined(DISC_BENCH_WITH_ITK)
+      RunPipelineBench(options.pipelineOptions, json);
+      json.EndObject();
+      return 0;
+#else
+      throw Exception(ErrorKind::BadParameter, "--pipeline needs disc-bench built with ITK");
+#endif
+    }
+
+    std::string reason = "none (--no-cuda)";
+    if (options.cuda && !CudaDeviceUsable(reason))
+    {
+      throw Exception(ErrorKind::Device, "disc-bench needs a CUDA device (or --no-cuda): " + reason);
+    }
+    std::cout << "device: " << reason << "\n";
     json.String("device", reason);
     json.BeginArray("cases");
 
