@@ -67,6 +67,18 @@ namespace disc
         }
       }
 
+      void Double(double& target, const std::string& name)
+      {
+        if (const Json::Value* v = Find(name))
+        {
+          if (!v->isNumeric())
+          {
+            throw Exception(ErrorKind::BadParameter, Key(name) + " must be a number");
+          }
+          target = v->asDouble();
+        }
+      }
+
       void String(std::string& target, const std::string& name)
       {
         if (const Json::Value* v = Find(name))
@@ -194,6 +206,14 @@ namespace disc
         }
       }
     }
+
+    reader.Double(config.regGridSpacingMm, "RegGridSpacing");
+    if (config.regGridSpacingMm < 0 || config.regGridSpacingMm > 50)
+    {
+      throw Exception(ErrorKind::BadParameter,
+                      reader.Key("RegGridSpacing") + " must be 0 (the CBCT grid) or a spacing in mm up to 50");
+    }
+    reader.String(config.forwardTo, "ForwardTo");
 
     if (const Json::Value* parameters = reader.Find("Parameters"))
     {

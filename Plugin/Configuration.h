@@ -7,6 +7,7 @@
 #include "CaseWriting.h"
 #include "Params.h"
 #include "ParamsJson.h"
+#include "RegGrid.h"
 
 #include <json/value.h>
 
@@ -48,6 +49,8 @@ namespace disc
     CbctRules cbct;
     PlanningCtRules planningCt;
     OutputDescriptions outputs;
+    double regGridSpacingMm = kDefaultVectorGridSpacingMm;  // REG vector grid spacing; 0: the CBCT grid
+    std::string forwardTo;  // Orthanc modality or DICOMweb server receiving the outputs; empty: none
     RegistrationParams parameters;  // defaults of every job; Device is the top-level "Device"
   };
 

@@ -24,9 +24,18 @@ namespace disc
   DiscPlugin::DiscPlugin(Configuration config) :
     config_(std::move(config)),
     registry_(SaveRegistry),
-    trigger_(store_, config_, registry_,
+    trigger_(store_, config_, registry_, events_,
              [this](const RegistrationRequest& request) { Submit(request, true); },
-             [](const std::string& message) { LogInfo(message); })
+             [](LogLevel level, const std::string& message) {
+               if (level == LogLevel::Info)
+               {
+                 LogInfo(message);
+               }
+               else
+               {
+                 LogWarning(message);
+               }
+             })
   {
     RegistrationJob::SetConcurrency(config_.concurrentJobs);
   }
@@ -36,7 +45,7 @@ namespace disc
     Submitted submitted;
     submitted.outcome = std::make_shared<JobOutcome>();
     std::unique_ptr<OrthancJob> job(
-      new RegistrationJob(request, config_.outputs, registry_, automatic, submitted.outcome));
+      new RegistrationJob(request, config_, registry_, events_, automatic, submitted.outcome));
     submitted.jobId = OrthancJob::Submit(std::move(job), request.priority);
     LogInfo("job " + submitted.jobId + ": register CBCT " + request.cbct.id + " to CT " + request.ct.id);
     return submitted;

@@ -32,6 +32,10 @@ namespace disc
     {
       return registry_;
     }
+    const AutomationEvents& GetEvents() const
+    {
+      return events_;
+    }
 
     struct Submitted
     {
@@ -50,6 +54,7 @@ namespace disc
     Configuration config_;
     OrthancStore store_;
     ResultRegistry registry_;
+    AutomationEvents events_;
     AutoTrigger trigger_;
   };
 

@@ -5,11 +5,11 @@
 #include "CaseWriting.h"
 #include "Exception.h"
 #include "RegisterCase.h"
+#include "ResultForwarder.h"
 #include "ResultUploader.h"
 #include "RunContext.h"
 
 #include <chrono>
-#include <ctime>
 
 #ifndef DISC_PLUGIN_VERSION
 #error DISC_PLUGIN_VERSION must be defined by the build
@@ -95,16 +95,6 @@ namespace disc
       }
     };
 
-    std::string UtcNow()
-    {
-      const std::time_t now = std::time(nullptr);
-      std::tm utc{};
-      gmtime_r(&now, &utc);
-      char text[32];
-      std::strftime(text, sizeof(text), "%Y%m%dT%H%M%S", &utc);
-      return text;
-    }
-
     void LogToOrthanc(LogLevel level, const std::string& message)
     {
       if (level == LogLevel::Error)
@@ -165,12 +155,14 @@ namespace disc
     }
   }
 
-  RegistrationJob::RegistrationJob(RegistrationRequest request, const OutputDescriptions& descriptions,
-                                   ResultRegistry& registry, bool automatic, std::shared_ptr<JobOutcome> outcome) :
+  RegistrationJob::RegistrationJob(RegistrationRequest request, const Configuration& config, ResultRegistry& registry,
+                                   AutomationEvents& events, bool automatic, std::shared_ptr<JobOutcome> outcome) :
     OrthancJob(kJobType),
     request_(std::move(request)),
-    descriptions_(descriptions),
+    outputs_{config.outputs, config.regGridSpacingMm, DISC_PLUGIN_VERSION},
+    forwardTo_(config.forwardTo),
     registry_(registry),
+    events_(events),
     automatic_(automatic),
     outcome_(std::move(outcome))
   {
@@ -304,6 +296,10 @@ namespace disc
       if (kind != ErrorKind::Cancelled)
       {
         LogError("registration of CBCT " + request_.cbct.id + " to CT " + request_.ct.id + " failed: " + e.what());
+        if (automatic_)
+        {
+          events_.Record("failed", request_.cbct.id, "registration to CT " + request_.ct.id + " failed: " + e.what());
+        }
       }
       outcome_->Fail(kind, e.what());
       Finish(State::Failed);
@@ -352,7 +348,7 @@ namespace disc
     context.Report(Stage::Encode, 0);
     step = Clock::now();
     const DicomOutputs outputs =
-      WriteDicomCase(input, result, request_.parameters.mode, descriptions_, DISC_PLUGIN_VERSION);
+      WriteDicomCase(input, files.cbct, result, request_.parameters.mode, outputs_);
     seconds.Add(Stage::Encode, SecondsSince(step));
     context.CheckCancel();
 
@@ -371,13 +367,35 @@ namespace disc
     content["Metrics"] = CaseMetricsJson(result, registration.ctStructures);
     content["Metrics"]["CBCTSlices"] = static_cast<Json::UInt64>(input.cbct.info.sopInstanceUids.size());
     content["Metrics"]["CTSlices"] = static_cast<Json::UInt64>(input.ct.info.sopInstanceUids.size());
+    for (size_t n = 0; n < outputs.structureObservations.size(); n++)
+    {
+      const std::string& label = outputs.structureObservations[n].label;
+      Json::Value& structure = content["Metrics"]["Structures"][static_cast<Json::ArrayIndex>(n)];
+      structure["Observation"] = label;
+      if (label != "PROPAGATED")
+      {
+        LogWarning("structure " + structure["Name"].asString() + " cut at the CBCT's field of view: " + label);
+      }
+    }
     content["Stages"] = StageSecondsJson(seconds);
     content["Device"] = result.registration.backend;
     content["Seconds"] = SecondsSince(start);
+    if (!forwardTo_.empty())
+    {
+      context.Report(Stage::Upload, 0.5);
+      content["Forward"] = ForwardResults(forwardTo_, stored, cancel_);
+      if (!content["Forward"]["Success"].asBool())
+      {
+        const std::string reason = "results of CBCT " + request_.cbct.id + " not forwarded to " + forwardTo_ + ": " +
+                                   content["Forward"]["Error"].asString();
+        LogWarning(reason);
+        events_.Record("failed", request_.cbct.id, reason);
+      }
+    }
     content["Stage"] = "done";
 
     Json::Value record = content;
-    record["Time"] = UtcNow();
+    record["Time"] = UtcTimestamp();
     registry_.Add(record);
 
     UpdateContent(content);

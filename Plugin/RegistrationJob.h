@@ -5,9 +5,11 @@
 // rigid and deformable stages check every iteration.
 //
 // The data path, top to bottom in Execute: download the series -> ReadDicomCase ->
-// RegisterCase -> WriteDicomCase -> UploadResults. Progress follows the stages (RunContext);
-// content while running: CT, CBCT, Parameters, Stage; on success the results, the metrics and
-// the seconds of each stage ("Stages"); on failure "Error" (the reason) and "ErrorKind".
+// RegisterCase -> WriteDicomCase -> UploadResults (-> forward to "ForwardTo", ResultForwarder.h).
+// Progress follows the stages (RunContext); content while running: CT, CBCT, Parameters, Stage;
+// on success the results, the metrics, the seconds of each stage ("Stages") and "Forward" when
+// "ForwardTo" is set; on failure "Error" (the reason) and "ErrorKind".
+#include "AutomationEvents.h"
 #include "Configuration.h"
 #include "JobOutcome.h"
 #include "OrthancJob.h"
@@ -25,9 +27,11 @@ namespace disc
   class RegistrationJob : public OrthancJob
   {
   public:
-    // `outcome` receives the job's end (success or failure) for a synchronous request.
-    RegistrationJob(RegistrationRequest request, const OutputDescriptions& descriptions,
-                    ResultRegistry& registry, bool automatic, std::shared_ptr<JobOutcome> outcome);
+    // `config` gives the outputs' descriptions, the REG grid and the peer to forward to; a
+    // failed automatic job is recorded in `events`; `outcome` receives the job's end (success
+    // or failure) for a synchronous request.
+    RegistrationJob(RegistrationRequest request, const Configuration& config, ResultRegistry& registry,
+                    AutomationEvents& events, bool automatic, std::shared_ptr<JobOutcome> outcome);
     ~RegistrationJob() override;
 
     // How many registrations run at once; more jobs wait (cancellable) for a slot.
@@ -58,8 +62,10 @@ namespace disc
     Json::Value BaseContent() const;
 
     const RegistrationRequest request_;
-    const OutputDescriptions descriptions_;
+    const OutputOptions outputs_;
+    const std::string forwardTo_;
     ResultRegistry& registry_;
+    AutomationEvents& events_;
     const bool automatic_;
     const std::shared_ptr<JobOutcome> outcome_;
 

@@ -135,17 +135,19 @@ namespace disc
       return ToFullGrid(RegisterWithCpuFallback(input.params, *backend, inputs, context), box, cbct, moving);
     }
 
-    std::vector<Structure> Propagate(const std::vector<Structure>& structures, const Geometry& ctGrid,
-                                     const CaseResult& result, const RunContext& context)
+    void Propagate(const std::vector<Structure>& structures, const Geometry& ctGrid, const Mask& fov,
+                   CaseResult& result, const RunContext& context)
     {
-      std::vector<Structure> propagated;
+      PropagationOptions options;
+      options.imageRegion = &fov;
       for (const Structure& s : structures)
       {
         context.CheckCancel();
-        context.Report(Stage::Propagation, static_cast<double>(propagated.size()) / structures.size());
-        propagated.push_back(PropagateStructure(s, ctGrid, result.registration.field, result.rigid.transform));
+        context.Report(Stage::Propagation, static_cast<double>(result.structures.size()) / structures.size());
+        PropagationReport& kept = result.propagation.emplace_back();
+        result.structures.push_back(
+          PropagateStructure(s, ctGrid, result.registration.field, result.rigid.transform, options, &kept));
       }
-      return propagated;
     }
   }
 
@@ -209,7 +211,7 @@ namespace disc
     if (input.ctStructures && !input.ctStructures->empty())
     {
       step = Clock::now();
-      result.structures = Propagate(*input.ctStructures, ct.geometry, result, context);
+      Propagate(*input.ctStructures, ct.geometry, fov, result, context);
       result.seconds.Add(Stage::Propagation, SecondsSince(step));
       context.Report(Stage::Propagation, 1);
     }

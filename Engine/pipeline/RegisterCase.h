@@ -9,7 +9,8 @@
 //   -> DISC / demons on the chosen back end, on the bounding box of the valid voxels, pasted
 //      back onto the whole CBCT grid
 //   -> the CT resampled once through the composite mapping
-//   -> the CT's structures propagated through it.
+//   -> the CT's structures propagated through it, kept where the CBCT has an image (its field of
+//      view and slab: no contour on padding).
 // Mapping convention (pull, LPS mm): a CBCT point x corresponds to the CT point R(x + u(x)),
 // R = rigid.transform, u = registration.field.
 #include "Params.h"
@@ -17,6 +18,7 @@
 #include "RigidRegistration.h"
 #include "RunContext.h"
 #include "Structure.h"
+#include "StructurePropagation.h"
 #include "Volume.h"
 
 #include <vector>
@@ -41,6 +43,7 @@ namespace disc
     Image deformedCt;                 // original CT sampled at R(x + u(x)) (one interpolation)
     Mask valid;                       // CBCT field of view AND CT coverage
     std::vector<Structure> structures;  // the CT's structures on the CBCT, in their order
+    std::vector<PropagationReport> propagation;  // per structure: the share kept in the field of view
     StageSeconds seconds;             // rigid, resample, deformable, propagation
     double totalSeconds = 0;
 
