@@ -88,10 +88,21 @@ namespace disc
           Range::Between(1, 5));
     visit(ParamKey{"Rigid.IterationsPerLevel", "--rigid-iterations", "N", "rigid iterations per level"},
           p.rigid.iterationsPerLevel, Range::Between(1, 100000));
-    visit(ParamKey{"Rigid.SamplingFraction", "--rigid-sampling", "F", "share of voxels the rigid metric samples"},
+    visit(ParamKey{"Rigid.SamplingFraction", "--rigid-sampling", "F",
+                   "without the pyramid: share of voxels the rigid metric samples"},
           p.rigid.samplingFraction, Range{0, 1, true});
     visit(ParamKey{"Rigid.HistogramBins", "--rigid-bins", "N", "Mattes MI histogram bins"}, p.rigid.histogramBins,
           Range::Between(8, 512));
+    visit(ParamKey{"Rigid.Pyramid", "--no-rigid-pyramid", nullptr,
+                   "rigid levels on block-averaged images with a fixed sample budget; off: ITK's multi-resolution "
+                   "method on the full-resolution images (the stage before #15, several times slower)"},
+          p.rigid.pyramid, Range::Any());
+    visit(ParamKey{"Rigid.FinestSpacingMm", "--rigid-spacing", "MM",
+                   "pyramid: voxel spacing of the finest rigid level, mm"},
+          p.rigid.finestSpacingMm, Range::Between(0.25, 20));
+    visit(ParamKey{"Rigid.SamplesPerLevel", "--rigid-samples", "N",
+                   "pyramid: CBCT samples the metric reads per level"},
+          p.rigid.samplesPerLevel, Range::Between(1000, 10000000));
     visit(ParamKey{"Plausibility.MaxRigidCorrection", "--max-rigid-correction", "MM",
                    "refuse a rigid result that moves the CBCT's field-of-view centre farther from where the "
                    "coordinates put it (the shared frame, or on the CT's centre when frames are far apart), mm"},

@@ -15,6 +15,8 @@ add_library(disc_itk STATIC
   ItkBridge.cpp
   ItkImageIo.cpp
   RigidRegistration.cpp
+  RigidFullResolution.cpp
+  RigidPyramid.cpp
   Resampling.cpp
 )
 target_include_directories(disc_itk PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -51,6 +51,9 @@ namespace disc
     DisplacementField CompositeField() const;
   };
 
+  // The part of the CBCT field of view the rigid metric sees (the margins above).
+  Mask RigidMetricMask(const Mask& fov);
+
   // Throws Exception: BadParameter when input.params.Validate() does; BadInput for unusable
   // geometry, a flat image, an implausible rigid result (beyond
   // Plausibility.MaxRigidCorrection, RigidPlausibility.h) or a CT covering less than

@@ -27,7 +27,9 @@ PARAMETERS = {"Levels": 1, "MaxIterationsPerLevel": 300, "StopEpsilon": 0, "Stop
 # automation: manufacturer "Acme"), with a REG on its own grid ("RegGridSpacing": 0, 44 MB):
 # rigid, writing and storing take about a second each; few cheap iterations keep the job short.
 WIDE = {"Mode": "demons", "Levels": 1, "MaxIterationsPerLevel": 2, "Rigid": {"Enabled": False}}
-WIDE_RIGID = dict(WIDE, Rigid={"Levels": 1, "IterationsPerLevel": 20, "SamplingFraction": 0.05})
+# The rigid stage on the full-resolution images: the pyramid stage is over in well under a second,
+# before polling can see it; both stop on the same cancel flag.
+WIDE_RIGID = dict(WIDE, Rigid={"Levels": 1, "IterationsPerLevel": 20, "SamplingFraction": 0.05, "Pyramid": False})
 # (stage, its job's Stage text, the parameters of a request for a wide CBCT or None: a small one)
 STAGES = [("rigid", "rigid alignment", WIDE_RIGID), ("deformable", "deformable registration", None),
           ("writing", "writing the results", WIDE), ("storing", "storing the results", WIDE)]
