@@ -18,6 +18,8 @@ add_library(disc_testbed STATIC
   Evaluation.cpp
   ScoresTable.cpp
   Pictures.cpp
+  TissueRegions.cpp
+  DiscMaskCensus.cpp
 )
 target_include_directories(disc_testbed PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(disc_testbed PUBLIC disc_core Threads::Threads)

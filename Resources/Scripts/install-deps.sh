@@ -12,6 +12,7 @@ packages=(
   libjsoncpp-dev zlib1g-dev
   libgtest-dev
   dicom3tools
+  elastix plastimatch  # disc-report's peers (TestBed/peers/)
   python3 curl
 )
 

@@ -1,6 +1,7 @@
 #include "CaseRun.h"
 
 #include "CannyEdges.h"
+#include "CasePeers.h"
 #include "CtCbctPipeline.h"
 #include "FieldMetrics.h"
 #include "Pictures.h"
@@ -68,16 +69,25 @@ namespace disc
 
   CaseOutcome RunCase(const ReportOptions& options, uint64_t seed, const std::string& reportFolder, const LogSink& log)
   {
-    CaseOutcome outcome;
-    outcome.seed = seed;
-    const std::string tag = "seed " + std::to_string(seed);
-
     CaseOptions caseOptions = options.caseOptions;
     caseOptions.seed = seed;
     auto start = std::chrono::steady_clock::now();
-    log(LogLevel::Info, tag + ": simulating the case");
+    log(LogLevel::Info, "seed " + std::to_string(seed) + ": simulating the case");
     const SyntheticCase c = MakeSyntheticCase(caseOptions);
-    outcome.simulateSeconds = SecondsSince(start);
+    const double simulateSeconds = SecondsSince(start);
+    CaseOutcome outcome = RunCase(options, c, "seed-" + std::to_string(seed), reportFolder, log);
+    outcome.simulateSeconds = simulateSeconds;
+    outcome.source = "simulated head-and-neck phantom, seed " + std::to_string(seed);
+    return outcome;
+  }
+
+  CaseOutcome RunCase(const ReportOptions& options, const SyntheticCase& c, const std::string& name,
+                      const std::string& reportFolder, const LogSink& log)
+  {
+    CaseOutcome outcome;
+    outcome.name = name;
+    outcome.seed = c.options.seed;
+    const std::string tag = name;
 
     std::vector<MethodResult> results;
     for (Mode mode : {Mode::Disc, Mode::Demons})
@@ -101,9 +111,15 @@ namespace disc
       m.deformedCt = std::move(r.deformedCt);
       if (mode == Mode::Disc)
       {
+        outcome.diagnostics = DiagnoseDisc(c, r, params);
         m.corrected = std::move(r.registration.correctedFixed);
       }
       results.push_back(std::move(m));
+    }
+    RunPeersOnCase(options, c, tag, log, outcome.runs, results, outcome.peerFailures);
+    if (options.identity)
+    {
+      outcome.identity = RunIdentity(options, c, tag, log);
     }
 
     log(LogLevel::Info, tag + ": scoring");
@@ -126,13 +142,19 @@ namespace disc
         }
     outcome.evaluation.results.insert(outcome.evaluation.results.begin() + 1,
                                       ScoreResult(TruthOf(c), "rigid (ITK)", rigidOnly, nullptr, options.threads));
+    std::vector<std::pair<std::string, const DisplacementField*>> fields{{"rigid (ITK)", &rigidOnly}};
+    for (const MethodResult& m : results)
+    {
+      fields.emplace_back(m.name, &m.field);
+    }
+    AddTissueErrors(outcome.diagnostics, c, fields);
 
     // Pictures.
     const MethodResult& disc = results[0];
     const MethodResult& demons = results[1];
     const Image& ctOriginal = outcome.evaluation.ctOriginal;
     const int k = outcome.slice = TumourSlice(c);
-    const std::string folder = "seed-" + std::to_string(seed);
+    const std::string folder = name;
     fs::create_directories(fs::path(reportFolder) / folder);
     auto save = [&](const std::string& name, const Picture& p, const std::string& caption) {
       WritePng((fs::path(reportFolder) / folder / name).string(), p.width, p.height, 3, p.rgb);

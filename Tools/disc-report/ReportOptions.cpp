@@ -3,6 +3,8 @@
 #include "Exception.h"
 #include "NumberOption.h"
 
+#include <functional>
+#include <map>
 #include <sstream>
 
 namespace disc
@@ -10,6 +12,8 @@ namespace disc
   const char* const kReportUsage =
     "usage: disc-report --out DIR [--seeds 1,2,3] [--size paper|small] [--model physics|analytic]\n"
     "                   [--spr X] [--device auto|cpu|cuda] [--threads N] [--real DIR [--real-shrink F]]\n"
+    "                   [--case DIR]... [--peers elastix,plastimatch|none] [--peer-params DIR]\n"
+    "                   [--peer-timeout S] [--identity on|off] [engine options]\n"
     "Simulates one case per seed, registers each with DISC and with plain demons through the\n"
     "CT-CBCT pipeline (ITK rigid pre-alignment, then the engine), scores both against the truth and\n"
     "writes DIR/report.md, DIR/report.json and the pictures (DIR/seed-N/*.png). Defaults: paper-size\n"
@@ -17,13 +21,79 @@ namespace disc
     "registers the shared pancreas case (planning-ct/, cbct-cb07/ and their RTSTRUCT folders) and\n"
     "scores the propagated contours against the expert's CBCT contours; --real-shrink F averages its CBCT\n"
     "over F x F in-plane blocks first (F = 2 makes 512 x 512 slices 256 x 256). --seeds none: the real\n"
-    "case only.\n";
+    "case only. --case DIR (repeatable) scores a case folder written by disc-simulate (e.g. with --ct,\n"
+    "a real planning CT as the anatomy) after the seeds; with --case, --seeds defaults to none.\n"
+    "--peers: other programs run on every simulated case with their own rigid stage (default\n"
+    "elastix,plastimatch; parameter files in --peer-params, default the source tree's TestBed/peers).\n"
+    "--identity on: also registers each CBCT to its own artefact-free primary (the truth is the\n"
+    "identity) and reports how far the field moves.\n"
+    "Engine options, as disc-register names them: --levels N --max-iterations N --stop-epsilon E\n"
+    "--stop-window N --sigma S --diff-threshold HU --fill-h H --hu0 HU --hu0-floor HU --a-min-factor F\n"
+    "--a-max-factor F --patch-radius R --global-shift on|off --rigid on|off --rigid-levels N\n"
+    "--rigid-iterations N --rigid-sampling F --rigid-bins N.\n";
 
   namespace
   {
     [[noreturn]] void Bad(const std::string& message)
     {
       throw Exception(ErrorKind::BadParameter, message);
+    }
+
+    std::vector<std::string> Split(const std::string& text)
+    {
+      std::vector<std::string> parts;
+      std::stringstream in(text);
+      std::string part;
+      while (std::getline(in, part, ','))
+      {
+        parts.push_back(part);
+      }
+      return parts;
+    }
+
+    bool OnOff(const std::string& option, const std::string& value)
+    {
+      if (value != "on" && value != "off")
+      {
+        Bad(option + ": 'on' or 'off', got '" + value + "'");
+      }
+      return value == "on";
+    }
+
+    // The engine's parameters under disc-register's option names; false when `a` is none of them.
+    bool ParseEngineOption(const std::string& a, const std::string& v, RegistrationParams& p)
+    {
+      using cli::ParseDouble;
+      using cli::ParseInt;
+      using Setter = std::function<void(RegistrationParams&, const std::string&, const std::string&)>;
+      using P = RegistrationParams&;
+      using S = const std::string&;
+      static const std::map<std::string, Setter> setters{
+        {"--levels", [](P p, S o, S v) { p.levels = ParseInt(o, v); }},
+        {"--max-iterations", [](P p, S o, S v) { p.maxIterationsPerLevel = ParseInt(o, v); }},
+        {"--stop-epsilon", [](P p, S o, S v) { p.stopEpsilon = ParseDouble(o, v); }},
+        {"--stop-window", [](P p, S o, S v) { p.stopWindow = ParseInt(o, v); }},
+        {"--sigma", [](P p, S o, S v) { p.smoothingSigma = ParseDouble(o, v); }},
+        {"--diff-threshold", [](P p, S o, S v) { p.intensityDifferenceThreshold = ParseDouble(o, v); }},
+        {"--fill-h", [](P p, S o, S v) { p.fillH = ParseDouble(o, v); }},
+        {"--hu0", [](P p, S o, S v) { p.hu0 = ParseDouble(o, v); }},
+        {"--hu0-floor", [](P p, S o, S v) { p.hu0Floor = ParseDouble(o, v); }},
+        {"--a-min-factor", [](P p, S o, S v) { p.aMinFactor = ParseDouble(o, v); }},
+        {"--a-max-factor", [](P p, S o, S v) { p.aMaxFactor = ParseDouble(o, v); }},
+        {"--patch-radius", [](P p, S o, S v) { p.patchRadius.fill(ParseInt(o, v)); }},
+        {"--global-shift", [](P p, S o, S v) { p.globalShift = OnOff(o, v); }},
+        {"--rigid", [](P p, S o, S v) { p.rigid.enabled = OnOff(o, v); }},
+        {"--rigid-levels", [](P p, S o, S v) { p.rigid.levels = ParseInt(o, v); }},
+        {"--rigid-iterations", [](P p, S o, S v) { p.rigid.iterationsPerLevel = ParseInt(o, v); }},
+        {"--rigid-sampling", [](P p, S o, S v) { p.rigid.samplingFraction = ParseDouble(o, v); }},
+        {"--rigid-bins", [](P p, S o, S v) { p.rigid.histogramBins = ParseInt(o, v); }}};
+      auto setter = setters.find(a);
+      if (setter == setters.end())
+      {
+        return false;
+      }
+      setter->second(p, a, v);
+      return true;
     }
   }
 
@@ -34,6 +104,8 @@ namespace disc
     o.caseOptions.model = CbctModel::Physics;
     std::string size = "paper", model = "physics";
     double spr = o.caseOptions.physics.scatterToPrimary;
+    o.peers.parameterFolder = DefaultPeerParameterFolder();
+    bool seedsGiven = false;
     for (int i = 0; i < argc; i++)
     {
       o.commandLine += (i ? " " : "") + std::string(argv[i]);
@@ -57,6 +129,7 @@ namespace disc
       }
       else if (a == "--seeds")
       {
+        seedsGiven = true;
         o.seeds.clear();
         if (v == "none")
         {
@@ -113,7 +186,34 @@ namespace disc
       {
         o.threads = cli::ParseInt(a, v);
       }
-      else
+      else if (a == "--case")
+      {
+        o.caseFolders.push_back(v);
+      }
+      else if (a == "--peers")
+      {
+        o.peers.names = v == "none" ? std::vector<std::string>() : Split(v);
+        for (const auto& name : o.peers.names)
+        {
+          if (name != "elastix" && name != "plastimatch")
+          {
+            Bad("--peers: elastix, plastimatch or none, got '" + name + "'");
+          }
+        }
+      }
+      else if (a == "--peer-params")
+      {
+        o.peers.parameterFolder = v;
+      }
+      else if (a == "--peer-timeout")
+      {
+        o.peers.timeoutSeconds = cli::ParseInt(a, v, 1);
+      }
+      else if (a == "--identity")
+      {
+        o.identity = OnOff(a, v);
+      }
+      else if (!ParseEngineOption(a, v, o.params))
       {
         Bad("unknown option " + a + " (see --help)");
       }
@@ -122,7 +222,11 @@ namespace disc
     {
       Bad("--out DIR is required (see --help)");
     }
-    if (o.seeds.empty() && o.realCase.empty())
+    if (!o.caseFolders.empty() && !seedsGiven)
+    {
+      o.seeds.clear();
+    }
+    if (o.seeds.empty() && o.caseFolders.empty() && o.realCase.empty())
     {
       Bad("--seeds none leaves nothing to do without --real");
     }
@@ -130,6 +234,7 @@ namespace disc
     o.caseOptions.model = model == "physics" ? CbctModel::Physics : CbctModel::Analytic;
     o.caseOptions.physics.scatterToPrimary = spr;
     o.caseOptions.threads = o.threads;
+    o.peers.threads = o.threads;
     // The simulated CBCT is padded with this value outside its field of view.
     o.params.cbctPaddingValue = o.caseOptions.paddingValue;
     o.params.Validate();

@@ -1,6 +1,7 @@
 #pragma once
 // disc-report's arguments.
 #include "Params.h"
+#include "PeerRuns.h"
 #include "SyntheticCase.h"
 
 #include <cstdint>
@@ -13,8 +14,11 @@ namespace disc
   {
     std::string out;                   // report folder (must not exist)
     std::vector<uint64_t> seeds{{1, 2, 3}};
+    std::vector<std::string> caseFolders;  // cases written by disc-simulate, scored after the seeds
     CaseOptions caseOptions;           // seed replaced per case
     RegistrationParams params;         // mode replaced per run (DISC, then plain demons)
+    PeerSettings peers;                // other programs on the same cases (names empty: none)
+    bool identity = false;             // also register each CBCT to its own primary (truth = identity)
     int threads = 0;
     std::string realCase;              // the shared pancreas CT/CBCT folder, scored when given
     int realShrink = 1;                // in-plane block averaging of the real CBCT (CPU time)

@@ -1,4 +1,5 @@
 // disc-report: the experiment as a report (see --help).
+#include "CaseFiles.h"
 #include "CaseRun.h"
 #include "Exception.h"
 #include "ReportOptions.h"
@@ -36,6 +37,14 @@ int main(int argc, char** argv)
     for (uint64_t seed : options.seeds)
     {
       cases.push_back(RunCase(options, seed, staging.string(), log));
+    }
+    for (const std::string& folder : options.caseFolders)
+    {
+      log(LogLevel::Info, "reading the case " + folder);
+      const SyntheticCase c = ReadCaseFiles(folder);
+      CaseOutcome outcome = RunCase(options, c, fs::path(folder).filename().string(), staging.string(), log);
+      outcome.source = "case folder " + folder + " (disc-simulate; case.json tells its anatomy)";
+      cases.push_back(std::move(outcome));
     }
     std::unique_ptr<RealCaseOutcome> real;
     if (!options.realCase.empty())

@@ -3,6 +3,7 @@ add_executable(TestBedTests
   ConeBeamTests.cpp
   MetricsTests.cpp
   EvaluationTests.cpp
+  DiagnosticsTests.cpp
 )
 target_link_libraries(TestBedTests PRIVATE disc_testbed GTest::gtest_main)
 gtest_discover_tests(TestBedTests DISCOVERY_TIMEOUT 60)
