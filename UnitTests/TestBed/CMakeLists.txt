@@ -19,3 +19,10 @@ if(TARGET disc_testbed_dicom)
   target_link_libraries(TestBedDicomTests PRIVATE disc_testbed_dicom GTest::gtest_main)
   gtest_discover_tests(TestBedDicomTests DISCOVERY_TIMEOUT 60)
 endif()
+
+# The accuracy floor of the whole pipeline on a small physics case (needs the ITK rigid stage).
+if(TARGET disc_itk)
+  add_executable(TestBedAccuracyTests AccuracyTests.cpp)
+  target_link_libraries(TestBedAccuracyTests PRIVATE disc_testbed disc_itk GTest::gtest_main)
+  gtest_discover_tests(TestBedAccuracyTests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endif()
