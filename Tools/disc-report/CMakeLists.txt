@@ -7,7 +7,7 @@ add_executable(disc-report main.cpp ReportOptions.cpp CaseRun.cpp ReportWriter.c
                            CaseDiagnostics.cpp IdentityRun.cpp)
 # The peers' parameter files (elastix, plastimatch) are read from the source tree.
 target_compile_definitions(disc-report PRIVATE DISC_PEER_PARAMETER_FOLDER="${PROJECT_SOURCE_DIR}/TestBed/peers")
-target_link_libraries(disc-report PRIVATE disc_testbed_io disc_testbed_png disc_cli)
+target_link_libraries(disc-report PRIVATE disc_pipeline disc_testbed_io disc_testbed_png disc_cli)
 if(DISC_WITH_PLUGIN)
   target_sources(disc-report PRIVATE RealCaseRun.cpp)
   target_link_libraries(disc-report PRIVATE disc_dicom disc_contours)

@@ -12,7 +12,7 @@ namespace disc
     }
   }
 
-  CaseDiagnostics DiagnoseDisc(const SyntheticCase& c, const CtCbctResult& disc, const RegistrationParams& params)
+  CaseDiagnostics DiagnoseDisc(const SyntheticCase& c, const CaseResult& disc, const RegistrationParams& params)
   {
     CaseDiagnostics d;
     const RegistrationResult& r = disc.registration;

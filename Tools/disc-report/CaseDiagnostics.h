@@ -1,9 +1,9 @@
 #pragma once
 // Where a case's field error lives (per tissue region of the truth's anatomy) and why DISC's mask
 // rejects voxels (which of eq. 7's conditions), for disc-report.
-#include "CtCbctPipeline.h"
 #include "DiscMaskCensus.h"
 #include "FieldMetrics.h"
+#include "RegisterCase.h"
 #include "SyntheticCase.h"
 
 #include <string>
@@ -44,8 +44,8 @@ namespace disc
     Volume<uint8_t> maskReasons;       // DISC's mask at its final field (DiscMaskCensus.h)
   };
 
-  // The mask census and convergence trace of DISC's run `disc` on case `c`.
-  CaseDiagnostics DiagnoseDisc(const SyntheticCase& c, const CtCbctResult& disc, const RegistrationParams& params);
+  // The mask census and convergence trace of DISC's run `disc` on case `c` (with its warped CT).
+  CaseDiagnostics DiagnoseDisc(const SyntheticCase& c, const CaseResult& disc, const RegistrationParams& params);
 
   // Field errors of each (name, field) per tissue region, appended to `d.tissues`.
   void AddTissueErrors(CaseDiagnostics& d, const SyntheticCase& c,

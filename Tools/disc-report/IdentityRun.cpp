@@ -1,6 +1,6 @@
 #include "IdentityRun.h"
 
-#include "CtCbctPipeline.h"
+#include "RegisterCase.h"
 
 #include <cmath>
 
@@ -19,9 +19,13 @@ namespace disc
       IdentityOutcome o;
       o.method = mode == Mode::Disc ? "DISC" : "demons";
       log(LogLevel::Info, tag + ": " + o.method + ", CBCT to its own primary");
-      CtCbctPipeline pipeline(params);
-      const CtCbctResult r = pipeline.Run(c.cbctPrimary, c.cbct);
-      o.seconds = r.seconds;
+      CaseInput input;
+      input.ct = &c.cbctPrimary;
+      input.cbct = &c.cbct;
+      input.params = params;
+      input.outputs = {true, false, false, false};
+      const CaseResult r = RegisterCase(input, RunContext());
+      o.seconds = r.totalSeconds;
       o.motion = FieldError(r.CompositeField(), zero, body);
       o.deformable = FieldError(r.registration.field, zero, body);
       o.rigidDegrees = r.rigid.transform.RotationAngleDegrees();

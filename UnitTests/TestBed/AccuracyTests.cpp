@@ -2,8 +2,8 @@
 // physics-simulated case with known truth. The bounds are the values disc-report measured on this
 // case (TestBed/results/README.md, 2026-12-17) with a margin: a change that makes the
 // field worse than that fails here before it reaches a paper-size report.
-#include "CtCbctPipeline.h"
 #include "FieldMetrics.h"
+#include "RegisterCase.h"
 #include "SyntheticCase.h"
 
 #include <gtest/gtest.h>
@@ -30,12 +30,16 @@ namespace
   const double kMeasuredP95Mm = 8.03, kP95BoundMm = 9.5;
   const double kMeasuredIdentityMm = 4.94, kIdentityBoundMm = 5.7;
 
-  RegistrationParams CpuDisc(const SyntheticCase& c)
+  // The field alone, DISC on the CPU, from `ct` to the case's CBCT.
+  CaseResult RegisterOnCpu(const SyntheticCase& c, const Image& ct)
   {
-    RegistrationParams p;
-    p.device = DeviceChoice::Cpu;
-    p.cbctPaddingValue = c.options.paddingValue;
-    return p;
+    CaseInput input;
+    input.ct = &ct;
+    input.cbct = &c.cbct;
+    input.params.device = DeviceChoice::Cpu;
+    input.params.cbctPaddingValue = c.options.paddingValue;
+    input.outputs = {true, false, false, false};
+    return RegisterCase(input, RunContext());
   }
 }
 
@@ -43,8 +47,7 @@ TEST(Accuracy, DiscFieldErrorOnASmallPhysicsCaseStaysBelowTheMeasuredBound)
 {
   const SyntheticCase& c = SmallPhysicsCase();
   const Mask body = StructureMask(c.cbctLabels, Label_Body);
-  CtCbctPipeline pipeline(CpuDisc(c));
-  const CtCbctResult r = pipeline.Run(c.ct, c.cbct);
+  const CaseResult r = RegisterOnCpu(c, c.ct);
   const ErrorStats error = FieldError(r.CompositeField(), c.truth, body);
   const ErrorStats unregistered = FieldError(DisplacementField(c.cbct.geometry), c.truth, body);
   EXPECT_LT(error.mean, kMeanBoundMm) << "measured " << kMeasuredMeanMm << " mm";
@@ -57,8 +60,7 @@ TEST(Accuracy, ACbctRegisteredToItsOwnPrimaryBarelyMoves)
 {
   const SyntheticCase& c = SmallPhysicsCase();
   const Mask body = StructureMask(c.cbctLabels, Label_Body);
-  CtCbctPipeline pipeline(CpuDisc(c));
-  const CtCbctResult r = pipeline.Run(c.cbctPrimary, c.cbct);
+  const CaseResult r = RegisterOnCpu(c, c.cbctPrimary);
   const ErrorStats motion = FieldError(r.CompositeField(), DisplacementField(c.cbct.geometry), body);
   EXPECT_LT(motion.mean, kIdentityBoundMm) << "measured " << kMeasuredIdentityMm << " mm";
 }

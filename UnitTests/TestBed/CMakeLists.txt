@@ -21,8 +21,8 @@ if(TARGET disc_testbed_dicom)
 endif()
 
 # The accuracy floor of the whole pipeline on a small physics case (needs the ITK rigid stage).
-if(TARGET disc_itk)
+if(TARGET disc_pipeline)
   add_executable(TestBedAccuracyTests AccuracyTests.cpp)
-  target_link_libraries(TestBedAccuracyTests PRIVATE disc_testbed disc_itk GTest::gtest_main)
+  target_link_libraries(TestBedAccuracyTests PRIVATE disc_testbed disc_pipeline GTest::gtest_main)
   gtest_discover_tests(TestBedAccuracyTests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endif()

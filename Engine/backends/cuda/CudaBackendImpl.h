@@ -6,6 +6,7 @@
 #include "../IBackend.h"
 #include "CudaGraph.h"
 #include "DeviceBuffer.h"
+#include "HostImageStock.h"
 #include "Launchers.cuh"
 #include "PinnedBuffer.h"
 
@@ -34,6 +35,7 @@ namespace disc
     IterationStats ReadStats() override;
     std::vector<IterationStats> RunIterations(const IterationSettings& settings, int count,
                                               const std::vector<double>& recentL) override;
+    void ExpectDownloads(const DownloadSet& downloads) override;
     DisplacementField DownloadField() override;
     Image DownloadWarped() override;
     Image DownloadCorrected() override;
@@ -43,13 +45,30 @@ namespace disc
   private:
     void RequireInputs(const char* step) const;
     void RequireLevel(const char* step) const;
+
+    // The steps of BeginLevel.
+    void SetLevelGrid(const Geometry& grid, int shrink);  // and the level's counters reset
+    void SelectLevelImages();  // full resolution, or block averages of it; the valid count
+    void CarryField(const cuda::Extent& previous, int previousShrink);  // upsampled or zero
+    void ResetIterationImages();  // a = 1, b = 0, W = S' = 0
+    double ReadValidCount();
+
+    // The steps of RunIterations.
+    static int SwapsPerIteration(const IterationSettings& settings);
+    void PrepareBatch(const IterationSettings& settings, const std::vector<double>& recentL);
+    bool GraphFits(const IterationSettings& settings) const;
+    bool PrepareGraph(const IterationSettings& settings);  // true: replay graph_ for the batch
+    std::vector<IterationStats> CollectBatch(int batch, int swapsPerIteration);
+
     void PrepareGaussian(double sigmaVoxels);
     void PrepareFill(const std::array<int, 3>& fillRadius);
+    cuda::FillScratch FillBuffers() const;
     void EnqueueIteration(const IterationSettings& settings);
     float* Field(int component) const;       // the current field
     float* OtherField(int component) const;  // the slot set the next step writes
     cuda::FieldPair CurrentToOther() const;  // for a step that reads one set, writes the other
-    Image DownloadImage(const float* device) const;
+    std::vector<float> HostImage();  // prepared by hostImages_ at full resolution, else empty
+    Image DownloadImage(const float* device);
 
     LogSink log_;
     CudaStream stream_;
@@ -82,6 +101,10 @@ namespace disc
     DeviceBuffer<float> a_;
     DeviceBuffer<float> b_;
     DeviceBuffer<uint16_t> fillState_;
+    // cuda::FillScratch: its three bit masks, and its list (32-bit voxel indices suffice:
+    // 2^32 voxels would need over 200 GB here).
+    DeviceBuffer<uint32_t> fillMasks_;
+    DeviceBuffer<uint32_t> fillFrontier_;
     // Two sets of three slots for the field components: the demons update writes the other
     // set and each smoothing axis alternates, so an iteration ends in the set it began in.
     std::array<DeviceBuffer<float>, 6> fieldSlots_;
@@ -112,5 +135,8 @@ namespace disc
     double gaussianSigma_ = -1;
 
     double validCount_ = 0;  // valid voxels of the current level
+
+    DownloadSet downloads_;
+    HostImageStock hostImages_;
   };
 }
