@@ -82,6 +82,10 @@ namespace disc
     visit(ParamKey{"CbctPaddingValue", "--cbct-padding", "V", "CBCT value marking voxels outside its field of view",
                    "the volume's minimum"},
           p.cbctPaddingValue, Range::Any());
+    visit(ParamKey{"CtBlurSigma", "--ct-blur", "MM",
+                   "Gaussian sigma of the CT before the forces and the correction, mm, to meet the CBCT's "
+                   "resolution (0: the CT as it is)"},
+          p.ctBlurMm, Range::Between(0, 10));
     visit(ParamKey{"Rigid.Enabled", "--no-rigid", nullptr, "rigid pre-alignment (VersorRigid3D, Mattes MI, multi-level)"},
           p.rigid.enabled, Range::Any());
     visit(ParamKey{"Rigid.Levels", "--rigid-levels", "N", "rigid resolution levels"}, p.rigid.levels,

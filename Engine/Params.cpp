@@ -49,6 +49,16 @@ namespace disc
     };
   }
 
+  RegistrationParams PaperParams()
+  {
+    RegistrationParams p;
+    p.smoothingSigma = 1.5;
+    p.intensityDifferenceThreshold = 0.0;
+    p.hu0Floor = 0.0;
+    p.ctBlurMm = 0.0;
+    return p;
+  }
+
   void RegistrationParams::Validate() const
   {
     VisitParameters(*this, RangeCheck());

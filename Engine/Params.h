@@ -81,11 +81,20 @@ namespace disc
     // reconstructed field of view. NaN = the volume's minimum.
     double cbctPaddingValue = NAN;
 
+    // Gaussian sigma (mm) of the CT as the forces and the correction see it
+    // (pipeline/ResolutionMatch.h): the planning CT is sharper than an FDK CBCT. 0 = off.
+    double ctBlurMm = 0.0;
+
     RigidParams rigid;
 
     // Throws disc::Exception(BadParameter) naming the first parameter out of range.
     void Validate() const;
   };
+
+  // The method as published and as first implemented here: field smoothing 1.5 voxels, a force
+  // at every intensity difference, HU0 = 2|dHU| with no floor, the CT at its own resolution.
+  // The defaults differ where measurement on simulated CBCTs said so (TestBed/results/).
+  RegistrationParams PaperParams();
 
   const char* ToString(Mode mode);
   const char* ToString(ForceType force);

@@ -6,6 +6,7 @@
 #include "IndexBox.h"
 #include "MaskErosion.h"
 #include "Resampling.h"
+#include "ResolutionMatch.h"
 #include "StructurePropagation.h"
 #include "backends/BackendFactory.h"
 
@@ -195,7 +196,9 @@ namespace disc
 
     context.Report(Stage::Resample, 0);
     Clock::time_point step = Clock::now();
-    const Image moving = ResampleRigid(ct, cbct.geometry, result.rigid.transform);
+    const bool blur = input.params.ctBlurMm > 0;
+    const Image blurred = blur ? MatchCbctResolution(ct, input.params.ctBlurMm) : Image();
+    const Image moving = ResampleRigid(blur ? blurred : ct, cbct.geometry, result.rigid.transform);
     result.valid = ValidMask(fov, ct.geometry, cbct.geometry, result.rigid.transform, context);
     result.seconds.Add(Stage::Resample, SecondsSince(step));
 

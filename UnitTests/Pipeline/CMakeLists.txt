@@ -1,7 +1,7 @@
-# disc-pipeline-tests: the use case (RegisterCase) on an analytic phantom.
+# disc-pipeline-tests: the use case (RegisterCase) on an analytic phantom, and the CT's resolution match.
 if(NOT DISC_WITH_ITK)
   return()
 endif()
-add_executable(disc-pipeline-tests RegisterCaseTests.cpp)
+add_executable(disc-pipeline-tests RegisterCaseTests.cpp ResolutionMatchTests.cpp)
 target_link_libraries(disc-pipeline-tests PRIVATE disc_pipeline disc_test_support GTest::gtest_main)
 gtest_discover_tests(disc-pipeline-tests DISCOVERY_TIMEOUT 60)
