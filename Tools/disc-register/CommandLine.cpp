@@ -1,45 +1,20 @@
 #include "CommandLine.h"
 
 #include "Exception.h"
-#include "NumberOption.h"
 #include "ParamTable.h"
+#include "ParameterOptions.h"
 
 #include <functional>
 #include <sstream>
-#include <type_traits>
 #include <vector>
 
 namespace disc
 {
   namespace
   {
-    using cli::ParseDouble;
-    using cli::ParseInt;
-
     [[noreturn]] void Fail(const std::string& message)
     {
       throw Exception(ErrorKind::BadParameter, message);
-    }
-
-    // "r" for all three axes or "rx,ry,rz".
-    std::array<int, 3> ToTriplet(const std::string& option, const std::string& text)
-    {
-      std::vector<std::string> parts;
-      std::stringstream stream(text);
-      for (std::string part; std::getline(stream, part, ',');)
-      {
-        parts.push_back(part);
-      }
-      if (parts.size() == 1)
-      {
-        const int r = ParseInt(option, parts[0]);
-        return {{r, r, r}};
-      }
-      if (parts.size() != 3)
-      {
-        Fail(option + " expects r or rx,ry,rz, not \"" + text + "\"");
-      }
-      return {{ParseInt(option, parts[0]), ParseInt(option, parts[1]), ParseInt(option, parts[2])}};
     }
 
     // The tool's own options; every registration parameter comes from the parameter table.
@@ -69,6 +44,10 @@ namespace disc
            }
            c.format = v;
          }},
+        {"--preset", "paper|defaults",
+         "every registration parameter from a preset (paper: the method as published); give it first, "
+         "the parameter options after it refine it",
+         [](C& c, S o, S v) { c.params = cli::PresetParams(o, v); }},
         {"--write-ab", nullptr, "also write the a and b maps of the last iteration",
          [](C& c, S, S) { c.writeAb = true; }},
         {"--quiet", nullptr, "no log or progress on stderr", [](C& c, S, S) { c.quiet = true; }},
@@ -77,43 +56,6 @@ namespace disc
         {"--help", nullptr, "this text", [](C& c, S, S) { c.help = true; }},
       };
       return options;
-    }
-
-    // Sets the parameter whose option is `option`; false when no parameter has it.
-    // `next` yields the option's value (and fails when there is none).
-    bool ApplyParameterOption(RegistrationParams& params, const std::string& option,
-                              const std::function<std::string(const char* placeholder)>& next)
-    {
-      bool matched = false;
-      VisitParameters(params, [&](const ParamKey& key, auto& field, const Range&) {
-        using T = std::decay_t<decltype(field)>;
-        if (matched || option != key.option)
-        {
-          return;
-        }
-        matched = true;
-        if constexpr (std::is_same_v<T, bool>)
-        {
-          field = false;  // the table's flags turn an option off
-        }
-        else if constexpr (std::is_same_v<T, int>)
-        {
-          field = ParseInt(option, next(key.value));
-        }
-        else if constexpr (std::is_same_v<T, double>)
-        {
-          field = ParseDouble(option, next(key.value));
-        }
-        else if constexpr (std::is_same_v<T, std::array<int, 3>>)
-        {
-          field = ToTriplet(option, next(key.value));
-        }
-        else
-        {
-          ParseInto(next(key.value), field);
-        }
-      });
-      return matched;
     }
 
     void AddHelpLine(std::ostringstream& text, const std::string& name, const char* value, const std::string& help)
@@ -149,7 +91,7 @@ namespace disc
       {
         tool->apply(line, argument, tool->value ? next(tool->value) : std::string());
       }
-      else if (!ApplyParameterOption(line.params, argument, next))
+      else if (!cli::ApplyParameterOption(line.params, argument, next))
       {
         Fail("unknown argument \"" + argument + "\" (see --help)");
       }

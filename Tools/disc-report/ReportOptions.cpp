@@ -2,18 +2,18 @@
 
 #include "Exception.h"
 #include "NumberOption.h"
+#include "ParameterOptions.h"
 
-#include <functional>
-#include <map>
 #include <sstream>
 
 namespace disc
 {
   const char* const kReportUsage =
     "usage: disc-report --out DIR [--seeds 1,2,3] [--size paper|small] [--model physics|analytic]\n"
-    "                   [--spr X] [--device auto|cpu|cuda] [--threads N] [--real DIR [--real-shrink F]]\n"
+    "                   [--spr X] [--threads N] [--real DIR [--real-shrink F]]\n"
     "                   [--case DIR]... [--peers elastix,plastimatch|none] [--peer-params DIR]\n"
-    "                   [--peer-timeout S] [--identity on|off] [engine options]\n"
+    "                   [--peer-timeout S] [--identity on|off] [--preset paper|defaults]\n"
+    "                   [engine options]\n"
     "Simulates one case per seed, registers each with DISC and with plain demons through the\n"
     "CT-CBCT pipeline (ITK rigid pre-alignment, then the engine), scores both against the truth and\n"
     "writes DIR/report.md, DIR/report.json and the pictures (DIR/seed-N/*.png). Defaults: paper-size\n"
@@ -27,10 +27,10 @@ namespace disc
     "elastix,plastimatch; parameter files in --peer-params, default the source tree's TestBed/peers).\n"
     "--identity on: also registers each CBCT to its own artefact-free primary (the truth is the\n"
     "identity) and reports how far the field moves.\n"
-    "Engine options, as disc-register names them: --levels N --max-iterations N --stop-epsilon E\n"
-    "--stop-window N --sigma S --diff-threshold HU --fill-h H --hu0 HU --hu0-floor HU --a-min-factor F\n"
-    "--a-max-factor F --patch-radius R --global-shift on|off --rigid on|off --rigid-levels N\n"
-    "--rigid-iterations N --rigid-sampling F --rigid-bins N.\n";
+    "--preset: every engine parameter from a preset (paper: the method as published), before\n"
+    "the engine options that refine it.\n"
+    "Engine options: every registration parameter under its disc-register option (disc-register\n"
+    "--help lists them, e.g. --levels N --sigma S --no-rigid --device cpu).\n";
 
   namespace
   {
@@ -59,42 +59,6 @@ namespace disc
       }
       return value == "on";
     }
-
-    // The engine's parameters under disc-register's option names; false when `a` is none of them.
-    bool ParseEngineOption(const std::string& a, const std::string& v, RegistrationParams& p)
-    {
-      using cli::ParseDouble;
-      using cli::ParseInt;
-      using Setter = std::function<void(RegistrationParams&, const std::string&, const std::string&)>;
-      using P = RegistrationParams&;
-      using S = const std::string&;
-      static const std::map<std::string, Setter> setters{
-        {"--levels", [](P p, S o, S v) { p.levels = ParseInt(o, v); }},
-        {"--max-iterations", [](P p, S o, S v) { p.maxIterationsPerLevel = ParseInt(o, v); }},
-        {"--stop-epsilon", [](P p, S o, S v) { p.stopEpsilon = ParseDouble(o, v); }},
-        {"--stop-window", [](P p, S o, S v) { p.stopWindow = ParseInt(o, v); }},
-        {"--sigma", [](P p, S o, S v) { p.smoothingSigma = ParseDouble(o, v); }},
-        {"--diff-threshold", [](P p, S o, S v) { p.intensityDifferenceThreshold = ParseDouble(o, v); }},
-        {"--fill-h", [](P p, S o, S v) { p.fillH = ParseDouble(o, v); }},
-        {"--hu0", [](P p, S o, S v) { p.hu0 = ParseDouble(o, v); }},
-        {"--hu0-floor", [](P p, S o, S v) { p.hu0Floor = ParseDouble(o, v); }},
-        {"--a-min-factor", [](P p, S o, S v) { p.aMinFactor = ParseDouble(o, v); }},
-        {"--a-max-factor", [](P p, S o, S v) { p.aMaxFactor = ParseDouble(o, v); }},
-        {"--patch-radius", [](P p, S o, S v) { p.patchRadius.fill(ParseInt(o, v)); }},
-        {"--global-shift", [](P p, S o, S v) { p.globalShift = OnOff(o, v); }},
-        {"--rigid", [](P p, S o, S v) { p.rigid.enabled = OnOff(o, v); }},
-        {"--rigid-levels", [](P p, S o, S v) { p.rigid.levels = ParseInt(o, v); }},
-        {"--rigid-iterations", [](P p, S o, S v) { p.rigid.iterationsPerLevel = ParseInt(o, v); }},
-        {"--rigid-sampling", [](P p, S o, S v) { p.rigid.samplingFraction = ParseDouble(o, v); }},
-        {"--rigid-bins", [](P p, S o, S v) { p.rigid.histogramBins = ParseInt(o, v); }}};
-      auto setter = setters.find(a);
-      if (setter == setters.end())
-      {
-        return false;
-      }
-      setter->second(p, a, v);
-      return true;
-    }
   }
 
   ReportOptions ParseReportOptions(int argc, char** argv)
@@ -118,11 +82,18 @@ namespace disc
         o.help = true;
         return o;
       }
-      if (i + 1 >= argc)
+      auto next = [&](const char* placeholder) -> std::string {
+        if (i + 1 >= argc)
+        {
+          Bad(a + ": needs a value (" + std::string(placeholder) + ", see --help)");
+        }
+        return argv[++i];
+      };
+      if (cli::ApplyParameterOption(o.params, a, next))
       {
-        Bad(a + ": needs a value (see --help)");
+        continue;
       }
-      std::string v = argv[++i];
+      const std::string v = next("a value");
       if (a == "--out")
       {
         o.out = v;
@@ -166,10 +137,6 @@ namespace disc
           Bad("--spr: must be >= 0");
         }
       }
-      else if (a == "--device")
-      {
-        o.params.device = ParseDeviceChoice(v);
-      }
       else if (a == "--real")
       {
         o.realCase = v;
@@ -209,11 +176,15 @@ namespace disc
       {
         o.peers.timeoutSeconds = cli::ParseInt(a, v, 1);
       }
+      else if (a == "--preset")
+      {
+        o.params = cli::PresetParams(a, v);
+      }
       else if (a == "--identity")
       {
         o.identity = OnOff(a, v);
       }
-      else if (!ParseEngineOption(a, v, o.params))
+      else
       {
         Bad("unknown option " + a + " (see --help)");
       }
