@@ -173,9 +173,10 @@ namespace disc
         s.ctName = planned.name;
         s.cbctName = expert.name;
         const Mask reference = And(RasterizeContours(expert.contours, grid), valid);
-        const Structure propagated[3] = {PropagateStructure(planned, ct.geometry, zero, disc.rigid.transform),
+        const Structure propagated[4] = {PropagateStructure(planned, ct.geometry, zero, RigidTransform()),
+                                         PropagateStructure(planned, ct.geometry, zero, disc.rigid.transform),
                                          demons.structures[n], disc.structures[n]};
-        for (int m = 0; m < 3; m++)
+        for (int m = 0; m < 4; m++)
         {
           const Mask estimate = And(RasterizeContours(propagated[m].contours, grid), valid);
           s.dice[m] = Dice(estimate, reference);

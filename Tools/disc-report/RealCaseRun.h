@@ -16,9 +16,10 @@ namespace disc
   {
     std::string ctName;
     std::string cbctName;
-    // Inside the voxels where CBCT and CT both have data; index: set-up (rigid only), demons, DISC.
-    double dice[3] = {NAN, NAN, NAN};
-    double hd95[3] = {NAN, NAN, NAN};
+    // Inside the voxels where CBCT and CT both have data; index: the delivered alignment (the
+    // CBCT's frame as MIM aligned it, no registration), rigid only, demons, DISC.
+    double dice[4] = {NAN, NAN, NAN, NAN};
+    double hd95[4] = {NAN, NAN, NAN, NAN};
   };
 
   struct RealCaseOutcome

@@ -334,13 +334,21 @@ namespace disc
               FormatNumber(run.rigid.transform.translation[0], 1) + ", " + FormatNumber(run.rigid.transform.translation[1], 1) +
               ", " + FormatNumber(run.rigid.transform.translation[2], 1) + ") mm).";
       }
-      md += "\n\n| CT structure | CBCT expert structure | Dice rigid only | Dice demons | Dice DISC | HD95 rigid only (mm) | "
-            "HD95 demons (mm) | HD95 DISC (mm) |\n|---|---|---|---|---|---|---|---|\n";
+      md += "\n\n| CT structure | CBCT expert structure | Dice delivered | Dice rigid only | Dice demons | Dice DISC | "
+            "HD95 delivered (mm) | HD95 rigid only (mm) | HD95 demons (mm) | HD95 DISC (mm) |\n"
+            "|---|---|---|---|---|---|---|---|---|---|\n";
       for (const auto& s : r.structures)
       {
-        md += "| " + s.ctName + " | " + s.cbctName + " | " + FormatNumber(s.dice[0], 3) + " | " + FormatNumber(s.dice[1], 3) +
-              " | " + FormatNumber(s.dice[2], 3) + " | " + FormatNumber(s.hd95[0], 1) + " | " + FormatNumber(s.hd95[1], 1) +
-              " | " + FormatNumber(s.hd95[2], 1) + " |\n";
+        md += "| " + s.ctName + " | " + s.cbctName;
+        for (double d : s.dice)
+        {
+          md += " | " + FormatNumber(d, 3);
+        }
+        for (double h : s.hd95)
+        {
+          md += " | " + FormatNumber(h, 1);
+        }
+        md += " |\n";
       }
       md += "\n" + PairTable(r.pairs) + "\n";
       for (const auto& f : r.figures)
@@ -360,8 +368,8 @@ namespace disc
         Json::Value e;
         e["ctName"] = s.ctName;
         e["cbctName"] = s.cbctName;
-        const char* methods[3] = {"rigidOnly", "demons", "DISC"};
-        for (int m = 0; m < 3; m++)
+        const char* methods[4] = {"delivered", "rigidOnly", "demons", "DISC"};
+        for (int m = 0; m < 4; m++)
         {
           e["dice"][methods[m]] = std::isfinite(s.dice[m]) ? Json::Value(s.dice[m]) : Json::Value();
           e["hd95Mm"][methods[m]] = std::isfinite(s.hd95[m]) ? Json::Value(s.hd95[m]) : Json::Value();
