@@ -26,7 +26,7 @@ def case_table(case):
     for r in case["results"]:
         e = r["fieldErrorBody"]
         name = r["method"]
-        lines.append(f"| {name} | {number(e['mean'])} | {number(e['p95'])} | "
+        lines.append(f"| {name} | {number(e['meanMm'])} | {number(e['p95Mm'])} | "
                      f"{number(r['jacobianBodyInFov']['min'], 3)} | {number(mean_dice(r), 3)} | "
                      f"{number(seconds.get(name), 0)} |")
     return lines
