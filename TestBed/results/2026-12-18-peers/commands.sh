@@ -21,8 +21,8 @@ $B/disc-report/disc-report --out $R/E-small-defaults --size small --seeds 1,2,3,
 # G: unit-test-size cases with a real planning CT as the anatomy, every peer, truth = identity.
 $B/disc-report/disc-report --out $R/G-small-realct --size small --case $R/small-pelvic-seed3 \
   --case $R/small-pancreas-seed4 --identity on --threads 2
-# B: the paper-size phantom (seed 1): DISC, demons, the rigid stage, truth = identity (no peers).
-$B/disc-report/disc-report --out $R/B-identity-defaults --case $R/phantom-seed1 --peers none --identity on --threads 2
+# B, not finished in the session: the paper-size phantom (seed 1), DISC, demons, truth = identity.
+# $B/disc-report/disc-report --out $R/B-identity-defaults --case $R/phantom-seed1 --peers none --identity on --threads 2
 # R: the real pancreas pair (CBCT averaged over 2 x 2 in-plane blocks), DISC and demons.
 $B/disc-report/disc-report --out $R/R-real --seeds none --real $S/pancreas-ct-cbct-001 --real-shrink 2 --peers none \
   --threads 2
@@ -34,4 +34,4 @@ $B/disc-report/disc-report --out $R/F-small-ctblur2 --size small --seeds 1 --cas
 #   --case $R/pancreas-seed4 --identity on --threads 2
 # The tables of README.md.
 /usr/bin/python3 Resources/Scripts/report-summary.py "small phantoms=$R/E-small-defaults" \
-  "small, real CT anatomy=$R/G-small-realct" "paper-size phantom=$R/B-identity-defaults" "real pair=$R/R-real"
+  "small, real CT anatomy=$R/G-small-realct" "CtBlurSigma 2 mm=$R/F-small-ctblur2" "real pair=$R/R-real"
