@@ -12,6 +12,7 @@ packages=(
   libjsoncpp-dev zlib1g-dev
   libgtest-dev
   dicom3tools
+  elastix plastimatch  # disc-report's peers (TestBed/peers/)
   python3 curl
   python3-pydicom python3-numpy  # the integration test's independent REG reader
   chromium  # the review station's end-to-end check (headless, driven over DevTools)

@@ -2,6 +2,7 @@
 
 #include "Exception.h"
 #include "NumberOption.h"
+#include "ParameterOptions.h"
 
 #include <sstream>
 
@@ -9,7 +10,10 @@ namespace disc
 {
   const char* const kReportUsage =
     "usage: disc-report --out DIR [--seeds 1,2,3] [--size paper|small] [--model physics|analytic]\n"
-    "                   [--spr X] [--device auto|cpu|cuda] [--threads N] [--real DIR [--real-shrink F]]\n"
+    "                   [--spr X] [--threads N] [--real DIR [--real-shrink F]]\n"
+    "                   [--case DIR]... [--peers elastix,plastimatch|none] [--peer-params DIR]\n"
+    "                   [--peer-timeout S] [--identity on|off] [--preset paper|defaults]\n"
+    "                   [engine options]\n"
     "Simulates one case per seed, registers each with DISC and with plain demons through the\n"
     "CT-CBCT pipeline (ITK rigid pre-alignment, then the engine), scores both against the truth and\n"
     "writes DIR/report.md, DIR/report.json and the pictures (DIR/seed-N/*.png). Defaults: paper-size\n"
@@ -17,13 +21,43 @@ namespace disc
     "registers the shared pancreas case (planning-ct/, cbct-cb07/ and their RTSTRUCT folders) and\n"
     "scores the propagated contours against the expert's CBCT contours; --real-shrink F averages its CBCT\n"
     "over F x F in-plane blocks first (F = 2 makes 512 x 512 slices 256 x 256). --seeds none: the real\n"
-    "case only.\n";
+    "case only. --case DIR (repeatable) scores a case folder written by disc-simulate (e.g. with --ct,\n"
+    "a real planning CT as the anatomy) after the seeds; with --case, --seeds defaults to none.\n"
+    "--peers: other programs run on every simulated case with their own rigid stage (default\n"
+    "elastix,plastimatch; parameter files in --peer-params, default the source tree's TestBed/peers).\n"
+    "--identity on: also registers each CBCT to its own artefact-free primary (the truth is the\n"
+    "identity) and reports how far the field moves.\n"
+    "--preset: every engine parameter from a preset (paper: the method as published), before\n"
+    "the engine options that refine it.\n"
+    "Engine options: every registration parameter under its disc-register option (disc-register\n"
+    "--help lists them, e.g. --levels N --sigma S --no-rigid --device cpu).\n";
 
   namespace
   {
     [[noreturn]] void Bad(const std::string& message)
     {
       throw Exception(ErrorKind::BadParameter, message);
+    }
+
+    std::vector<std::string> Split(const std::string& text)
+    {
+      std::vector<std::string> parts;
+      std::stringstream in(text);
+      std::string part;
+      while (std::getline(in, part, ','))
+      {
+        parts.push_back(part);
+      }
+      return parts;
+    }
+
+    bool OnOff(const std::string& option, const std::string& value)
+    {
+      if (value != "on" && value != "off")
+      {
+        Bad(option + ": 'on' or 'off', got '" + value + "'");
+      }
+      return value == "on";
     }
   }
 
@@ -34,6 +68,8 @@ namespace disc
     o.caseOptions.model = CbctModel::Physics;
     std::string size = "paper", model = "physics";
     double spr = o.caseOptions.physics.scatterToPrimary;
+    o.peers.parameterFolder = DefaultPeerParameterFolder();
+    bool seedsGiven = false;
     for (int i = 0; i < argc; i++)
     {
       o.commandLine += (i ? " " : "") + std::string(argv[i]);
@@ -46,17 +82,25 @@ namespace disc
         o.help = true;
         return o;
       }
-      if (i + 1 >= argc)
+      auto next = [&](const char* placeholder) -> std::string {
+        if (i + 1 >= argc)
+        {
+          Bad(a + ": needs a value (" + std::string(placeholder) + ", see --help)");
+        }
+        return argv[++i];
+      };
+      if (cli::ApplyParameterOption(o.params, a, next))
       {
-        Bad(a + ": needs a value (see --help)");
+        continue;
       }
-      std::string v = argv[++i];
+      const std::string v = next("a value");
       if (a == "--out")
       {
         o.out = v;
       }
       else if (a == "--seeds")
       {
+        seedsGiven = true;
         o.seeds.clear();
         if (v == "none")
         {
@@ -93,10 +137,6 @@ namespace disc
           Bad("--spr: must be >= 0");
         }
       }
-      else if (a == "--device")
-      {
-        o.params.device = ParseDeviceChoice(v);
-      }
       else if (a == "--real")
       {
         o.realCase = v;
@@ -113,6 +153,37 @@ namespace disc
       {
         o.threads = cli::ParseInt(a, v);
       }
+      else if (a == "--case")
+      {
+        o.caseFolders.push_back(v);
+      }
+      else if (a == "--peers")
+      {
+        o.peers.names = v == "none" ? std::vector<std::string>() : Split(v);
+        for (const auto& name : o.peers.names)
+        {
+          if (name != "elastix" && name != "plastimatch")
+          {
+            Bad("--peers: elastix, plastimatch or none, got '" + name + "'");
+          }
+        }
+      }
+      else if (a == "--peer-params")
+      {
+        o.peers.parameterFolder = v;
+      }
+      else if (a == "--peer-timeout")
+      {
+        o.peers.timeoutSeconds = cli::ParseInt(a, v, 1);
+      }
+      else if (a == "--preset")
+      {
+        o.params = cli::PresetParams(a, v);
+      }
+      else if (a == "--identity")
+      {
+        o.identity = OnOff(a, v);
+      }
       else
       {
         Bad("unknown option " + a + " (see --help)");
@@ -122,7 +193,11 @@ namespace disc
     {
       Bad("--out DIR is required (see --help)");
     }
-    if (o.seeds.empty() && o.realCase.empty())
+    if (!o.caseFolders.empty() && !seedsGiven)
+    {
+      o.seeds.clear();
+    }
+    if (o.seeds.empty() && o.caseFolders.empty() && o.realCase.empty())
     {
       Bad("--seeds none leaves nothing to do without --real");
     }
@@ -130,6 +205,7 @@ namespace disc
     o.caseOptions.model = model == "physics" ? CbctModel::Physics : CbctModel::Analytic;
     o.caseOptions.physics.scatterToPrimary = spr;
     o.caseOptions.threads = o.threads;
+    o.peers.threads = o.threads;
     // The simulated CBCT is padded with this value outside its field of view.
     o.params.cbctPaddingValue = o.caseOptions.paddingValue;
     o.params.Validate();
