@@ -44,6 +44,12 @@ namespace disc
            }
            c.format = v;
          }},
+        {"--rtstruct", "FILE",
+         "the CT's RTSTRUCT, propagated onto the CBCT (--ct and --cbct then DICOM series folders)",
+         [](C& c, S, S v) { c.rtstruct = v; }},
+        {"--dicom-out", nullptr,
+         "also write the REG, the corrected CBCT and the propagated RTSTRUCT as the plugin does, in DIR/dicom",
+         [](C& c, S, S) { c.dicomOut = true; }},
         {"--preset", "paper|defaults",
          "every registration parameter from a preset (paper: the method as published); give it first, "
          "the parameter options after it refine it",
@@ -104,6 +110,12 @@ namespace disc
     {
       Fail("--ct, --cbct and --out are required (see --help)");
     }
+#if !DISC_REGISTER_DICOM
+    if (line.UsesDicomLayer())
+    {
+      Fail("--rtstruct and --dicom-out need the DICOM layer (DCMTK), which this build lacks");
+    }
+#endif
     line.params.Validate();
     return line;
   }

@@ -53,6 +53,8 @@ namespace disc
       out["aMax"] = FiniteOrNull(r.aMax);
       out["iterationsPerLevel"] = Array(r.iterationsPerLevel);
       out["seconds"] = r.seconds;
+      out["secondsBeforeLevels"] = r.secondsBeforeLevels;
+      out["secondsPerLevel"] = Array(r.secondsPerLevel);
       Json::Value log(Json::arrayValue);
       for (const auto& record : r.log)
       {
@@ -88,7 +90,7 @@ namespace disc
   }
 
   Json::Value MakeSummary(const CommandLine& line, const Geometry& ct, const Geometry& cbct,
-                          const CaseResult& result, const std::map<std::string, double>& timings,
+                          const CaseResult& result, const Timings& timings,
                           const std::map<std::string, std::string>& outputs)
   {
     Json::Value out;
@@ -106,8 +108,13 @@ namespace disc
       valid += v;
     }
     out["validVoxels"] = static_cast<Json::UInt64>(valid);
+    out["stages"] = Json::Value(Json::arrayValue);
     for (const auto& [name, seconds] : timings)
     {
+      Json::Value stage;
+      stage["stage"] = name;
+      stage["seconds"] = seconds;
+      out["stages"].append(stage);
       out["seconds"][name] = seconds;
     }
     for (const auto& [name, file] : outputs)

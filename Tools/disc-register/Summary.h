@@ -9,13 +9,17 @@
 
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace disc
 {
+  using Timings = std::vector<std::pair<std::string, double>>;  // stage name, seconds, in run order
+
   Json::Value GeometryToJson(const Geometry& geometry);
 
   Json::Value MakeSummary(const CommandLine& line, const Geometry& ct, const Geometry& cbct,
-                          const CaseResult& result, const std::map<std::string, double>& timings,
+                          const CaseResult& result, const Timings& timings,
                           const std::map<std::string, std::string>& outputs);
 
   // Throws disc::Exception(BadInput) when the file cannot be written.

@@ -1,6 +1,9 @@
 // disc-register: CT -> CBCT registration (rigid, then DISC or demons) on image files or DICOM
 // series folders. Errors are one line on stderr: exit 2 for bad arguments, 1 for anything else.
 #include "CommandLine.h"
+#if DISC_REGISTER_DICOM
+#include "DicomMode.h"
+#endif
 #include "Exception.h"
 #include "ItkImageIo.h"
 #include "ParamTable.h"
@@ -62,6 +65,10 @@ namespace disc
 
     void RefuseWritingIntoInput(const CommandLine& line)
     {
+      if (line.dicomOut && fs::exists(fs::path(line.out) / "dicom"))
+      {
+        throw Exception(ErrorKind::BadParameter, "--out " + line.out + " already holds dicom/ of an earlier run");
+      }
       for (const std::string& input : {line.ct, line.cbct})
       {
         std::error_code error;
@@ -85,15 +92,38 @@ namespace disc
         };
       }
 
-      std::map<std::string, double> seconds;
+      Timings seconds;
       auto step = std::chrono::steady_clock::now();
-      const Image ct = ReadImage(line.ct);
-      const Image cbct = ReadImage(line.cbct);
-      seconds["read"] = SecondsSince(step);
+      Image ctFile;
+      Image cbctFile;
+      const Image* ct = &ctFile;
+      const Image* cbct = &cbctFile;
+      const std::vector<Structure>* ctStructures = nullptr;
+#if DISC_REGISTER_DICOM
+      std::optional<DicomInputs> dicomFiles;
+      std::optional<DicomCase> dicomCase;
+      if (line.UsesDicomLayer())
+      {
+        dicomFiles = ReadDicomInputs(line.ct, line.cbct, line.rtstruct);
+        seconds.emplace_back("read", SecondsSince(step));
+        step = std::chrono::steady_clock::now();
+        dicomCase = ReadDicomCase(dicomFiles->ctFiles, dicomFiles->cbctFiles, dicomFiles->structureSetFile);
+        seconds.emplace_back(ToString(Stage::Decode), SecondsSince(step));
+        ct = &dicomCase->ct.image;
+        cbct = &dicomCase->cbct.image;
+        ctStructures = dicomCase->structureSet ? &dicomCase->structureSet->structures : nullptr;
+      }
+      else
+#endif
+      {
+        ctFile = ReadImage(line.ct);
+        cbctFile = ReadImage(line.cbct);
+        seconds.emplace_back(ToString(Stage::Decode), SecondsSince(step));
+      }
 
       int lastPercent = -1;
       Stage lastStage = Stage::Decode;
-      const ProgressPlan plan({Stage::Rigid, Stage::Resample, Stage::Deformable});
+      const ProgressPlan plan({Stage::Rigid, Stage::Resample, Stage::Deformable, Stage::Propagation});
       ProgressSink progress;
       if (!line.quiet)
       {
@@ -108,16 +138,17 @@ namespace disc
         };
       }
       CaseInput input;
-      input.ct = &ct;
-      input.cbct = &cbct;
+      input.ct = ct;
+      input.cbct = cbct;
+      input.ctStructures = ctStructures;
       input.params = line.params;
       input.outputs.warped = false;  // deformed-ct is resampled from the original CT
       input.outputs.maps = line.writeAb;
       const CaseResult result = RegisterCase(input, RunContext(log, progress, nullptr));
-      seconds["rigid"] = result.seconds.Of(Stage::Rigid);
-      seconds["resample"] = result.seconds.Of(Stage::Resample);
-      seconds["deformable"] = result.registration.seconds;
-      seconds["pipeline"] = result.totalSeconds;
+      for (const auto& [stage, s] : result.seconds.entries)
+      {
+        seconds.emplace_back(ToString(stage), s);
+      }
 
       step = std::chrono::steady_clock::now();
       fs::create_directories(line.out);
@@ -140,15 +171,34 @@ namespace disc
         WriteImage(result.registration.a, staging.File(outputs["a"]));
         WriteImage(result.registration.b, staging.File(outputs["b"]));
       }
-      seconds["write"] = SecondsSince(step);
-      seconds["total"] = SecondsSince(start);
+      seconds.emplace_back("write", SecondsSince(step));
+#if DISC_REGISTER_DICOM
+      if (line.dicomOut)
+      {
+        step = std::chrono::steady_clock::now();
+        OutputOptions options;
+        options.softwareVersions = DISC_REGISTER_VERSION;
+        const DicomOutputs encoded = WriteDicomCase(*dicomCase, dicomFiles->cbctFiles, result, line.params.mode, options);
+        seconds.emplace_back(ToString(Stage::Encode), SecondsSince(step));
+        step = std::chrono::steady_clock::now();
+        WriteDicomOutputs(encoded, staging.File("dicom"));
+        outputs["dicom"] = "dicom";
+        seconds.emplace_back("write dicom", SecondsSince(step));
+      }
+#endif
+      seconds.emplace_back("total", SecondsSince(start));
       outputs["summary"] = "summary.json";
-      WriteJson(MakeSummary(line, ct.geometry, cbct.geometry, result, seconds, outputs),
+      WriteJson(MakeSummary(line, ct->geometry, cbct->geometry, result, seconds, outputs),
                 staging.File(outputs["summary"]));
       staging.Publish(outputs);
       if (!line.quiet)
       {
-        std::cerr << "done in " << seconds["total"] << " s; results in " << line.out << "\n";
+        std::cerr << "seconds:";
+        for (const auto& [name, s] : seconds)
+        {
+          std::cerr << (&name == &seconds.front().first ? " " : ", ") << name << " " << s;
+        }
+        std::cerr << "\nresults in " << line.out << "\n";
       }
       return 0;
     }
