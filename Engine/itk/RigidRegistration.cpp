@@ -5,9 +5,11 @@
 #include "IndexBox.h"
 #include "RigidSteps.h"
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <sstream>
+#include <vector>
 
 namespace disc
 {
@@ -30,6 +32,42 @@ namespace disc
       Vec3 Difference(const Vec3& a, const Vec3& b)
       {
         return {{a[0] - b[0], a[1] - b[1], a[2] - b[2]}};
+      }
+
+      // Points of the fixed image's mask (all of it without one), at most about kOverlapPoints.
+      constexpr size_t kOverlapPoints = 20000;
+      std::vector<Vec3> OverlapPoints(const Inputs& inputs)
+      {
+        const Geometry& g = inputs.fixed.geometry;
+        const size_t count = inputs.fixed.voxels.size();
+        const size_t stride = std::max<size_t>(1, count / kOverlapPoints);
+        std::vector<Vec3> points;
+        for (size_t v = 0; v < count; v += stride)
+        {
+          if (!inputs.mask || inputs.mask->voxels[v])
+          {
+            const size_t x = v % g.size[0], y = (v / g.size[0]) % g.size[1], z = v / (g.size[0] * g.size[1]);
+            points.push_back(g.IndexToPoint({{double(x), double(y), double(z)}}));
+          }
+        }
+        return points;
+      }
+
+      // The share of `points`, moved by `translation`, inside the moving image's grid.
+      double OverlapShare(const std::vector<Vec3>& points, const Geometry& moving, const Vec3& translation)
+      {
+        size_t inside = 0;
+        for (const Vec3& p : points)
+        {
+          const Vec3 index = moving.PointToIndex({{p[0] + translation[0], p[1] + translation[1], p[2] + translation[2]}});
+          bool in = true;
+          for (unsigned a = 0; a < 3; a++)
+          {
+            in = in && index[a] >= -0.5 && index[a] <= moving.size[a] - 0.5;
+          }
+          inside += in;
+        }
+        return points.empty() ? 0.0 : static_cast<double>(inside) / points.size();
       }
     }
 
@@ -73,10 +111,15 @@ namespace disc
         {"identity", {{0, 0, 0}}},
         {"centroids", Difference(movingCentroid, fixedCentroid)},
         {"centres", Difference(GridCentre(inputs.moving->geometry), GridCentre(inputs.fixed.geometry))}};
+      // Mutual information rises as the overlap shrinks (fewer, more uniform samples): a start
+      // that slides the images half apart can beat the right one. Starts are compared by MI
+      // weighted by the share of the fixed image they overlap, so a start gives up overlap only
+      // for a proportionally better match.
+      const std::vector<Vec3> points = OverlapPoints(inputs);
       double best = std::numeric_limits<double>::infinity();
       Vec3 bestTranslation{{0, 0, 0}};
       auto consider = [&](const char* name, const Vec3& translation) {
-        const double value = metric(translation);
+        const double value = metric(translation) * OverlapShare(points, inputs.moving->geometry, translation);
         if (value < best)
         {
           best = value;
@@ -90,7 +133,7 @@ namespace disc
         const double value = consider(candidate.name, candidate.translation);
         std::ostringstream line;
         line << "rigid start " << candidate.name << ": translation " << candidate.translation[0] << ", "
-             << candidate.translation[1] << ", " << candidate.translation[2] << " mm, MI " << value;
+             << candidate.translation[1] << ", " << candidate.translation[2] << " mm, MI x overlap " << value;
         context.Log(LogLevel::Info, line.str());
       }
       // Gradient descent has a capture range of a few voxels of the coarsest level; set-up errors
@@ -110,7 +153,7 @@ namespace disc
       initialization = chosen;
       std::ostringstream line;
       line << "rigid start after the translation search: " << bestTranslation[0] << ", " << bestTranslation[1]
-           << ", " << bestTranslation[2] << " mm, MI " << best;
+           << ", " << bestTranslation[2] << " mm, MI x overlap " << best;
       context.Log(LogLevel::Info, line.str());
       if (!(best < std::numeric_limits<double>::infinity()))
       {

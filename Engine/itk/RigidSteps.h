@@ -43,7 +43,8 @@ namespace disc
     // cannot be evaluated (too little overlap).
     using StartMetric = std::function<double(const Vec3& translation)>;
 
-    // The starting translation: the best by `metric` of the identity (images already share a
+    // The starting translation: the best by `metric`, weighted by the share of the fixed image
+    // each start overlaps, of the identity (images already share a
     // frame), the alignment of the intensity-weighted body centroids and of the grid centres
     // (frames far apart), then of a grid of translations up to +-20 mm around it (set-up errors
     // beyond the descent's capture range). Names the chosen candidate in `initialization`;
