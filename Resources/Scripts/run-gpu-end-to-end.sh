@@ -8,13 +8,13 @@
 # each on CUDA twice (the first run pays the CUDA context) and the small case once on the CPU.
 #
 #   run-gpu-end-to-end.sh ARCHIVE OUT [disc-register options...]
-# OUT receives e2e.txt (the table) and the summary.json of every run.
+# OUT receives e2e.txt (the table) and summaries.tar.gz (the summary.json of every run).
 set -uo pipefail
 archive="$1" out="$2"
 shift 2
 TIMEFORMAT="%R s wall"
 work=/tmp/disc-e2e
-rm -rf "$work" && mkdir -p "$work" "$out"
+rm -rf "$work" && mkdir -p "$work/summaries" "$out"
 tar -xJf "$archive" -C "$work" || exit 1
 export LD_LIBRARY_PATH="$work/lib:/usr/local/cuda/lib64${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
 report="$out/e2e.txt"
@@ -33,7 +33,7 @@ run() {  # name device ct cbct rtstruct
       --out "$work/$name" "${extra[@]}" ; } >> "$report" 2>&1
   echo "  exit status $?" >> "$report"
   [ -f "$work/$name/summary.json" ] || return
-  cp "$work/$name/summary.json" "$out/$name.json"
+  cp "$work/$name/summary.json" "$work/summaries/$name.json"
   python3 - "$work/$name/summary.json" >> "$report" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
@@ -54,4 +54,5 @@ for n in 1 2; do
   run "pancreas512-cuda-$n" cuda "$p/planning-ct" "$p/cbct-cb07" "$rs"
 done
 run sim256-cpu cpu "$work/sim256/dicom/ct" "$work/sim256/dicom/cbct" "$work/sim256/dicom/rtstruct/RS0000.dcm"
+tar -C "$work" -czf "$out/summaries.tar.gz" summaries
 cat "$report"
