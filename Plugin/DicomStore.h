@@ -24,6 +24,11 @@ namespace disc
     std::string imageType;     // backslash-joined values of the first instance
     std::string dateTime;      // SeriesDate + SeriesTime (else the study's), sortable text
     std::vector<std::string> instances;
+    // What marks a series written by DISC whatever its description and Image Type became: the
+    // Manufacturers of the first instance's Contributing Equipment Sequence, and the output
+    // mark the plugin keeps in the series' metadata (ResultStore.h), when it has one.
+    std::vector<std::string> contributingManufacturers;
+    bool hasOutputMark = false;
   };
 
   struct StoredStructureSet

@@ -26,6 +26,11 @@ namespace disc
       return RestGetIfExists(value, "/instances/" + instanceId + "/content/" + path) ? Trim(value) : std::string();
     }
 
+    std::string MetadataUri(const std::string& seriesId, int index)
+    {
+      return "/series/" + seriesId + "/metadata/" + std::to_string(index);
+    }
+
     // Item indices of a sequence at `path` (empty when absent).
     Json::Value Items(const std::string& instanceId, const std::string& path)
     {
@@ -69,6 +74,14 @@ namespace disc
     {
       info.imageType = Tag(first, "ImageType");
       info.frameOfReferenceUid = Tag(first, "FrameOfReferenceUID");
+      info.contributingManufacturers.clear();
+      const Json::Value& equipment = first["ContributingEquipmentSequence"];
+      for (Json::ArrayIndex i = 0; equipment.isArray() && i < equipment.size(); i++)
+      {
+        info.contributingManufacturers.push_back(Tag(equipment[i], "Manufacturer"));
+      }
+      std::string mark;
+      info.hasOutputMark = RestGetIfExists(mark, MetadataUri(info.id, kOutputMarkMetadata));
     }
     return true;
   }
@@ -160,14 +173,6 @@ namespace disc
       }
     }
     return result;
-  }
-
-  namespace
-  {
-    std::string MetadataUri(const std::string& seriesId, int index)
-    {
-      return "/series/" + seriesId + "/metadata/" + std::to_string(index);
-    }
   }
 
   bool OrthancStore::GetSeriesMetadata(std::string& value, const std::string& seriesId, int index)

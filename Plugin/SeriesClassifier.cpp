@@ -1,6 +1,7 @@
 #include "SeriesClassifier.h"
 
 #include "InputLimits.h"
+#include "ResultStore.h"
 
 #include <algorithm>
 
@@ -34,8 +35,31 @@ namespace disc
     return std::string();
   }
 
+  namespace
+  {
+    // What a rename or another system leaves of a DISC output: its mark and its equipment.
+    std::string WriterEvidence(const StoredSeries& series)
+    {
+      if (series.hasOutputMark)
+      {
+        return "the plugin's output mark in its metadata " + std::to_string(kOutputMarkMetadata);
+      }
+      const auto& equipment = series.contributingManufacturers;
+      if (std::find(equipment.begin(), equipment.end(), kOwnManufacturer) != equipment.end())
+      {
+        return std::string("Contributing Equipment of manufacturer ") + kOwnManufacturer;
+      }
+      return std::string();
+    }
+  }
+
   std::string DiscOutputEvidence(const StoredSeries& series, const OutputDescriptions& outputs)
   {
+    const std::string writer = WriterEvidence(series);
+    if (!writer.empty())
+    {
+      return writer;
+    }
     if (series.imageType.find("DERIVED") == std::string::npos)
     {
       return std::string();
@@ -53,6 +77,10 @@ namespace disc
 
   bool IsOwnOutput(const StoredSeries& series, const OutputPredicate& isRecordedOutput)
   {
+    if (!WriterEvidence(series).empty())
+    {
+      return true;
+    }
     if (series.manufacturer.find(kOwnManufacturer) != std::string::npos &&
         series.imageType.find("DERIVED") != std::string::npos)
     {

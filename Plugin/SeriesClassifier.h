@@ -20,14 +20,15 @@ namespace disc
   // empty when none does (IsCbct is false).
   std::string CbctEvidence(const StoredSeries& series, const CbctRules& rules);
 
-  // Why the series is a DISC output by its own attributes (so that it holds after a restart
-  // and for outputs of another DISC server): our manufacturer on a derived image, or a derived
-  // image described with the corrected CBCT's prefix; empty when it is not one.
+  // Why the series is a DISC output by its own attributes (so that it holds after a restart,
+  // a rename and for outputs of another DISC server): the plugin's output mark in its metadata,
+  // our manufacturer in its Contributing Equipment or on a derived image, or a derived image
+  // described with the corrected CBCT's prefix; empty when it is not one.
   std::string DiscOutputEvidence(const StoredSeries& series, const OutputDescriptions& outputs);
 
-  // Our own outputs: `isRecordedOutput` knows the series the plugin uploaded; a DERIVED series
-  // with our manufacturer catches corrected CBCTs the registry does not know (an older database,
-  // another DISC server).
+  // Our own outputs: `isRecordedOutput` knows the series the plugin uploaded; the output mark,
+  // our Contributing Equipment or a DERIVED series with our manufacturer catch outputs the
+  // registry does not know (pending, renamed, an older database, another DISC server).
   using OutputPredicate = std::function<bool(const StoredSeries&)>;
   bool IsOwnOutput(const StoredSeries& series, const OutputPredicate& isRecordedOutput);
 

@@ -70,6 +70,11 @@ namespace disc
         StoredSeries& corrected = store_.AddSeries(Id("corrected"), "p1", "CT", "DISC corrected CBCT of CBCT (series 2)",
                                                    "Varian Medical Systems");
         corrected.imageType = "DERIVED\\SECONDARY\\AXIAL";
+        // Renamed and made ORIGINAL by another system: only the equipment tells / only the mark.
+        StoredSeries& renamed = store_.AddSeries(Id("renamed"), "p1", "CT", "CBCT fx1 renamed", "Varian Medical Systems");
+        renamed.contributingManufacturers = {"Varian Medical Systems", "DISC-Orthanc"};
+        StoredSeries& marked = store_.AddSeries(Id("marked"), "p1", "CT", "CBCT fx1 renamed", "Varian Medical Systems");
+        marked.hasOutputMark = true;
         store_.AddStructureSet(Id("rt"), "p1", "1.2.3." + Id("ct"));
         store_.AddStructureSet(Id("rt-other-ct"), "p1", "1.2.3.ct-bare-not");
         store_.AddStructureSet(Id("rt-p2"), "p2", "1.2.3." + Id("ct"));
@@ -205,6 +210,14 @@ namespace disc
     const std::string asCt = ErrorOf(R"({"CT": "$corrected", "CBCT": "$cbct", "RTSTRUCT": null, "Force": true})");
     EXPECT_NE(std::string::npos, asCt.find("The CT series")) << asCt;
     EXPECT_NE(std::string::npos, asCt.find("is a DISC output")) << asCt;
+  }
+
+  TEST_F(RegistrationRequestTest, RenamedDiscOutputsAreRefusedByTheirEquipmentOrMark)
+  {
+    const std::string renamed = ErrorOf(R"({"CT": "$ct", "CBCT": "$renamed", "Force": true})");
+    EXPECT_NE(std::string::npos, renamed.find("is a DISC output (Contributing Equipment")) << renamed;
+    const std::string marked = ErrorOf(R"({"CT": "$marked", "CBCT": "$cbct", "RTSTRUCT": null, "Force": true})");
+    EXPECT_NE(std::string::npos, marked.find("is a DISC output (the plugin's output mark")) << marked;
   }
 
   TEST_F(RegistrationRequestTest, SizeDepthAndEchoesAreBounded)

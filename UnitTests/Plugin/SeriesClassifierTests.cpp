@@ -53,6 +53,13 @@ namespace disc
     StoredSeries synthetic = Series("CT", "Synthetic CT", kOwnManufacturer);
     EXPECT_FALSE(IsOwnOutput(synthetic, kNothingRecorded));
     EXPECT_TRUE(IsOwnOutput(synthetic, [](const StoredSeries&) { return true; }));
+    // Renamed, made ORIGINAL, keeping the source's manufacturer: the equipment or the mark tells.
+    StoredSeries renamed = Series("CT", "CBCT fx1", "Varian");
+    renamed.contributingManufacturers = {kOwnManufacturer};
+    EXPECT_TRUE(IsOwnOutput(renamed, kNothingRecorded));
+    StoredSeries marked = Series("CT", "CBCT fx1", "Varian");
+    marked.hasOutputMark = true;
+    EXPECT_TRUE(IsOwnOutput(marked, kNothingRecorded));
   }
 
   TEST(SeriesClassifier, PrefersTheNewestCtReferencedByAnRtstruct)
