@@ -175,6 +175,10 @@ namespace disc
     {
       std::lock_guard<std::mutex> lock(outcomesMutex_);
       outcomes_[entry.id] = submitted.outcome;
+      if (stopping_)
+      {
+        submitted.outcome->Interrupt();
+      }
     }
     LogInfo("job " + submitted.jobId + ": register CBCT " + request.cbct.id + " to CT " + request.ct.id +
             " (registration " + entry.id + ")");
@@ -283,6 +287,15 @@ namespace disc
 
   void DiscPlugin::OnOrthancStopped()
   {
+    {
+      // Before Orthanc's HTTP server stops, which waits for the synchronous requests' answers.
+      std::lock_guard<std::mutex> lock(outcomesMutex_);
+      stopping_ = true;
+      for (const auto& [entry, outcome] : outcomes_)
+      {
+        outcome->Interrupt();
+      }
+    }
     background_.Stop();
     trigger_.Stop();
   }

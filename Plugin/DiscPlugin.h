@@ -88,6 +88,7 @@ namespace disc
     bool recovered_ = false;
     std::mutex outcomesMutex_;
     std::map<std::string, std::shared_ptr<JobOutcome>> outcomes_;  // by entry, for repeated synchronous requests
+    bool stopping_ = false;  // Orthanc stops: synchronous requests no longer wait (outcomesMutex_)
   };
 
   void CreatePlugin(Configuration config);

@@ -32,7 +32,21 @@ namespace disc
   bool JobOutcome::WaitFor(double seconds)
   {
     std::unique_lock<std::mutex> lock(mutex_);
-    return ended_.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return done_; });
+    ended_.wait_for(lock, std::chrono::duration<double>(seconds), [this] { return done_ || interrupted_; });
+    return done_;
+  }
+
+  void JobOutcome::Interrupt()
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    interrupted_ = true;
+    ended_.notify_all();
+  }
+
+  bool JobOutcome::Interrupted() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return interrupted_;
   }
 
   bool JobOutcome::Succeeded() const

@@ -23,10 +23,23 @@ namespace disc
 
     // Waits for a submitted job at most `seconds` and answers its content, or its failure with
     // the status its error kind maps to; a job still running is answered 202 Accepted with the
-    // job to poll, so that no HTTP thread is held longer (the job goes on).
-    void AnswerWhenFinished(OrthancPluginRestOutput* output, const DiscPlugin::Submitted& job, int seconds)
+    // job to poll, so that no HTTP thread is held longer (the job goes on). When Orthanc stops
+    // meanwhile, 503 at once: the registration resumes at the next start, under a new job.
+    void AnswerWhenFinished(OrthancPluginRestOutput* output, const DiscPlugin::Submitted& job,
+                            const RegistrationRequest& request, int seconds)
     {
-      if (!job.outcome->WaitFor(seconds))
+      const bool ended = job.outcome->WaitFor(seconds);
+      if (!ended && job.outcome->Interrupted())
+      {
+        Json::Value answer = JobReference(job.jobId);
+        answer["State"] = "Interrupted";
+        answer["HttpStatus"] = 503;
+        answer["Message"] = "Orthanc is stopping: the registration resumes when it starts again; poll "
+                            "/disc/registrations?cbct=" + request.cbct.id;
+        AnswerJson(output, answer, 503);
+        return;
+      }
+      if (!ended)
       {
         Json::Value answer = JobReference(job.jobId);
         answer["State"] = "Running";
@@ -96,7 +109,7 @@ namespace disc
     }
     if (registration.synchronous)
     {
-      AnswerWhenFinished(request.output, job, plugin.GetConfiguration().synchronousTimeoutSeconds);
+      AnswerWhenFinished(request.output, job, registration, plugin.GetConfiguration().synchronousTimeoutSeconds);
       return;
     }
     Json::Value answer = JobReference(job.jobId);

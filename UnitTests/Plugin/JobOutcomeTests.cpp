@@ -38,4 +38,16 @@ namespace disc
     EXPECT_TRUE(outcome.WaitFor(0));
     EXPECT_TRUE(outcome.Succeeded());
   }
+
+  TEST(JobOutcome, InterruptWakesAWaiterWithoutAnOutcome)
+  {
+    JobOutcome outcome;
+    std::thread stopping([&] { outcome.Interrupt(); });
+    EXPECT_FALSE(outcome.WaitFor(600));  // returns when interrupted, not after 600 s
+    stopping.join();
+    EXPECT_TRUE(outcome.Interrupted());
+    EXPECT_FALSE(outcome.WaitFor(600));  // later waits do not wait
+    outcome.Succeed(Json::Value("late"));
+    EXPECT_TRUE(outcome.WaitFor(600));  // the job's end still counts
+  }
 }
