@@ -389,7 +389,8 @@ namespace disc
       std::lock_guard<std::mutex> lock(mutex_);
       pending_.reset(new PendingUpload(store_, OutputMark(entry_.id, entry_.key.text, request_.cbct.id, "pending")));
     }
-    const UploadedResults stored = pending_->Store(outputs, cancel_);
+    stored_ = pending_->Store(outputs, cancel_);
+    const UploadedResults& stored = stored_;
     seconds.Add(Stage::Upload, SecondsSince(step));
 
     Json::Value content = BaseContent();
@@ -414,18 +415,6 @@ namespace disc
     content["Stages"] = StageSecondsJson(seconds);
     content["Device"] = result.registration.backend;
     content["Seconds"] = SecondsSince(start);
-    if (!forwardTo_.empty())
-    {
-      context.Report(Stage::Upload, 0.5);
-      content["Forward"] = ForwardResults(forwardTo_, stored, cancel_);
-      if (!content["Forward"]["Success"].asBool())
-      {
-        const std::string reason = "results of CBCT " + request_.cbct.id + " not forwarded to " + forwardTo_ + ": " +
-                                   content["Forward"]["Error"].asString();
-        LogWarning(reason);
-        events_.Record("failed", request_.cbct.id, reason);
-      }
-    }
     context.CheckCancel();
     content["Stage"] = "done";
     return content;
@@ -448,12 +437,32 @@ namespace disc
     }
     pending_->MarkCommitted();
     pending_.reset();
+    if (!forwardTo_.empty())
+    {
+      Forward();
+    }
     UpdateContent(content_);
     UpdateProgress(1);
     outcome_->Succeed(content_);
     LogInfo("registered CBCT " + request_.cbct.id + " to CT " + request_.ct.id + " in " +
             std::to_string(content_["Seconds"].asDouble()) + " s on " + content_["Device"].asString());
     return true;
+  }
+
+  void RegistrationJob::Forward()
+  {
+    content_["Forward"] = SubmitForward(forwardTo_, stored_);
+    if (content_["Forward"]["Submitted"].asBool())
+    {
+      LogInfo("results of CBCT " + request_.cbct.id + " sent to " + forwardTo_ + " by job " +
+              content_["Forward"]["Job"].asString());
+      return;
+    }
+    // The registration stands: the failure is the job's "Forward", a warning and an event.
+    const std::string reason = "results of CBCT " + request_.cbct.id + " not forwarded to " + forwardTo_ + ": " +
+                               content_["Forward"]["Error"].asString();
+    LogWarning(reason);
+    events_.Record("failed", request_.cbct.id, reason);
   }
 
   void RegistrationJob::Discard()

@@ -6,13 +6,15 @@
 //
 // The data path, top to bottom in Execute: download the series -> ReadDicomCase ->
 // RegisterCase -> WriteDicomCase -> journal the output UIDs (ResultRegistry::BeginCommit) ->
-// PendingUpload (-> forward to "ForwardTo", ResultForwarder.h). The commit itself (the registry
-// entry, then the outputs' marks) runs in Step, on Orthanc's job thread: Orthanc delivers a
-// cancel only between steps, so a job that commits is never cancelled, and a cancelled (or
-// paused) job discards what it uploaded. A failure discards it too.
+// PendingUpload. The commit itself (the registry entry, then the outputs' marks, then the
+// transfer to "ForwardTo" submitted as an Orthanc job, ResultForwarder.h) runs in Step, on
+// Orthanc's job thread: Orthanc delivers a cancel only between steps, so a job that commits is
+// never cancelled, and a cancelled (or paused) job discards what it uploaded and has sent
+// nothing anywhere. A failure discards it too.
 // Progress follows the stages (RunContext); content while running: CT, CBCT, Parameters, Stage;
 // on success the results, the metrics, the seconds of each stage ("Stages") and "Forward" when
-// "ForwardTo" is set; on failure "Error" (the reason) and "ErrorKind".
+// "ForwardTo" is set (the transfer submitted and its job, or why it was not); on failure
+// "Error" (the reason) and "ErrorKind".
 #include "AutomationEvents.h"
 #include "Configuration.h"
 #include "JobOutcome.h"
@@ -65,6 +67,7 @@ namespace disc
     void Work();
     Json::Value Execute();
     bool Commit();
+    void Forward();
     void Discard();
     void Finish(State state);
     void Report(double fraction, const std::string& stage);
@@ -88,5 +91,6 @@ namespace disc
     State state_ = State::Idle;
     std::unique_ptr<PendingUpload> pending_;  // from the first upload to the commit or discard
     Json::Value content_;                     // the content to commit
+    UploadedResults stored_;                  // the outputs, to forward once committed
   };
 }

@@ -2,9 +2,6 @@
 
 #include "OrthancApi.h"
 
-#include <chrono>
-#include <thread>
-
 namespace disc
 {
   namespace
@@ -25,40 +22,9 @@ namespace disc
       }
       return false;
     }
-
-    // The final state of an Orthanc job: empty on success, else the reason.
-    std::string WaitForJob(const std::string& id, const std::atomic<bool>& cancel, double timeoutSeconds)
-    {
-      const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeoutSeconds);
-      for (;;)
-      {
-        const Json::Value job = RestGetJson("/jobs/" + id);
-        const std::string state = job["State"].asString();
-        if (state == "Success")
-        {
-          return "";
-        }
-        if (state == "Failure")
-        {
-          return "the transfer failed: " + job["ErrorDescription"].asString() +
-                 (job["ErrorDetails"].asString().empty() ? "" : " (" + job["ErrorDetails"].asString() + ")");
-        }
-        if (cancel.load())
-        {
-          return "cancelled while job " + id + " was " + state;
-        }
-        if (std::chrono::steady_clock::now() > deadline)
-        {
-          return "job " + id + " was still " + state + " after " + std::to_string(static_cast<int>(timeoutSeconds)) +
-                 " s (is Orthanc's ConcurrentJobs at least 2?)";
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      }
-    }
   }
 
-  Json::Value ForwardResults(const std::string& peer, const UploadedResults& stored,
-                             const std::atomic<bool>& cancel, double timeoutSeconds)
+  Json::Value SubmitForward(const std::string& peer, const UploadedResults& stored)
   {
     Json::Value result(Json::objectValue);
     result["To"] = peer;
@@ -70,7 +36,7 @@ namespace disc
       resources.append(*stored.structureSetSeries);
     }
     result["Resources"] = resources;
-    result["Success"] = false;
+    result["Submitted"] = false;
     try
     {
       std::string uri;
@@ -91,18 +57,15 @@ namespace disc
       }
       Json::Value body(Json::objectValue);
       body["Resources"] = resources;
-      body["Asynchronous"] = true;  // a job we can wait for without holding Orthanc's REST thread
+      body["Asynchronous"] = true;  // a job of Orthanc's own: the DISC job does not wait for it
       const Json::Value job = RestPostJson(uri, WriteJson(body, false));
+      if (!job.isObject() || !job["ID"].isString())
+      {
+        result["Error"] = "Orthanc answered no transfer job";
+        return result;
+      }
       result["Job"] = job["ID"];
-      const std::string error = WaitForJob(job["ID"].asString(), cancel, timeoutSeconds);
-      if (error.empty())
-      {
-        result["Success"] = true;
-      }
-      else
-      {
-        result["Error"] = error;
-      }
+      result["Submitted"] = true;
     }
     catch (const std::exception& e)
     {
