@@ -28,6 +28,7 @@ add_library(disc_plugin_core STATIC
   AutomationEvents.cpp
   AutoTrigger.cpp
   JobOutcome.cpp
+  SynchronousWaits.cpp
   InputLimits.cpp
 )
 target_include_directories(disc_plugin_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -13,6 +13,7 @@ namespace disc
     // Orthanc global property holding the registry's index (plugins use identifiers >= 1024).
     const int32_t kRegistryProperty = 5466;
     const std::chrono::seconds kRecoveryWait(60);
+    const std::chrono::seconds kAnswerWait(5);  // for the synchronous requests to answer at a stop
 
     std::unique_ptr<DiscPlugin> plugin_;
 
@@ -175,10 +176,6 @@ namespace disc
     {
       std::lock_guard<std::mutex> lock(outcomesMutex_);
       outcomes_[entry.id] = submitted.outcome;
-      if (stopping_)
-      {
-        submitted.outcome->Interrupt();
-      }
     }
     LogInfo("job " + submitted.jobId + ": register CBCT " + request.cbct.id + " to CT " + request.ct.id +
             " (registration " + entry.id + ")");
@@ -287,15 +284,7 @@ namespace disc
 
   void DiscPlugin::OnOrthancStopped()
   {
-    {
-      // Before Orthanc's HTTP server stops, which waits for the synchronous requests' answers.
-      std::lock_guard<std::mutex> lock(outcomesMutex_);
-      stopping_ = true;
-      for (const auto& [entry, outcome] : outcomes_)
-      {
-        outcome->Interrupt();
-      }
-    }
+    waits_.Stop(kAnswerWait);  // before Orthanc's HTTP server stops: its waiters answer now
     background_.Stop();
     trigger_.Stop();
   }

@@ -16,6 +16,7 @@
 #include "OrthancStore.h"
 #include "RegistrationRequest.h"
 #include "ResultRegistry.h"
+#include "SynchronousWaits.h"
 
 #include <condition_variable>
 #include <map>
@@ -46,6 +47,10 @@ namespace disc
     const AutomationEvents& GetEvents() const
     {
       return events_;
+    }
+    SynchronousWaits& GetSynchronousWaits()
+    {
+      return waits_;
     }
 
     struct Submitted
@@ -88,7 +93,7 @@ namespace disc
     bool recovered_ = false;
     std::mutex outcomesMutex_;
     std::map<std::string, std::shared_ptr<JobOutcome>> outcomes_;  // by entry, for repeated synchronous requests
-    bool stopping_ = false;  // Orthanc stops: synchronous requests no longer wait (outcomesMutex_)
+    SynchronousWaits waits_;
   };
 
   void CreatePlugin(Configuration config);

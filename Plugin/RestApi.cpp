@@ -28,6 +28,7 @@ namespace disc
     void AnswerWhenFinished(OrthancPluginRestOutput* output, const DiscPlugin::Submitted& job,
                             const RegistrationRequest& request, int seconds)
     {
+      const SynchronousWaits::Waiter waiter(GetPlugin().GetSynchronousWaits(), job.outcome);
       const bool ended = job.outcome->WaitFor(seconds);
       if (!ended && job.outcome->Interrupted())
       {

@@ -15,6 +15,7 @@ add_executable(disc-plugin-tests
   ResultRegistryTests.cpp
   AutoTriggerTests.cpp
   JobOutcomeTests.cpp
+  SynchronousWaitsTests.cpp
   RequestFuzzTests.cpp
 )
 target_include_directories(disc-plugin-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
