@@ -1,10 +1,12 @@
 """Bad inputs against a real Orthanc (#12), table-driven: each row is a request and what it must
 get (an HTTP status and a message, or a job that fails with a reason), and after each row
-nothing was written and Orthanc still answers. Then the bounded synchronous wait: three
-synchronous requests of an endless job answer 202 with the job to poll instead of holding
-Orthanc's HTTP threads, and SIGTERM stops Orthanc while they run.
+nothing was written and Orthanc still answers. A forward that cannot be submitted ("ForwardTo" a
+peer Orthanc does not know) leaves the registration committed and says why. Then the bounded
+synchronous wait: three synchronous requests of an endless job answer 202 with the job to poll
+instead of holding Orthanc's HTTP threads; and, restarted with a long DISC.SynchronousTimeout,
+SIGTERM while two synchronous requests wait answers them 503 at once and Orthanc exits.
 
-run() starts its own Orthanc (ports 4 above run_integration's, 3 HTTP threads, a 2 s
+run() starts its own Orthanc (the ports it is given, 3 HTTP threads, a 2 s
 DISC.SynchronousTimeout, no automatic processing) on its own storage. The series that need
 changed DICOM (shifted, flat, truncated pixels, a renamed DISC output) are written as copies
 with new UIDs by this file run as a script with Debian's python3 (pydicom); the sources are
@@ -23,6 +25,10 @@ PYTHON_WITH_PYDICOM = "/usr/bin/python3"
 ENDLESS = {"Levels": 1, "MaxIterationsPerLevel": 100000, "StopEpsilon": 0, "StopWindow": 1000,
            "IntensityDifferenceThreshold": 0, "Rigid": {"Enabled": False}}
 UNKNOWN_ID = "0123abcd-0123abcd-0123abcd-0123abcd-0123abcd"
+NO_PEER = "NOWHERE"  # "ForwardTo" a name Orthanc knows no modality or DICOMweb server by
+# The SynchronousTimeout of the stop check: far longer than the bound it checks Orthanc exits in.
+LONG_SYNCHRONOUS_TIMEOUT = 600
+STOP_BOUND = 60
 
 
 class Server:
@@ -75,13 +81,13 @@ def derive(mode, source, target):
     return target
 
 
-def write_configuration(work, plugin, http_port, dicom_port):
+def write_configuration(work, plugin, http_port, dicom_port, synchronous_timeout=2):
     config = {"Name": "DISC-inputs", "StorageDirectory": os.path.join(work, "inputs-storage"),
               "IndexDirectory": os.path.join(work, "inputs-storage"), "HttpPort": http_port,
               "DicomPort": dicom_port, "RemoteAccessAllowed": False, "AuthenticationEnabled": False,
               "HttpThreadsCount": 3, "ConcurrentJobs": 4, "JobsHistorySize": 200, "Plugins": [plugin],
               "DISC": {"AutomaticProcessing": False, "Device": "cpu", "ConcurrentJobs": 4,
-                       "SynchronousTimeout": 2}}
+                       "SynchronousTimeout": synchronous_timeout, "ForwardTo": NO_PEER}}
     path = os.path.join(work, "inputs-orthanc.json")
     with open(path, "w") as f:
         json.dump(config, f, indent=2)
@@ -171,6 +177,9 @@ def bad_request_rows(ids, fast):
          "is a DISC output"),
         ("corrected CBCT as CT", {"CT": ids["output-corrected"], "CBCT": cbct, "RTSTRUCT": None}, 400,
          "is a DISC output"),
+        ("renamed DISC output (Contributing Equipment)", {"CT": ct, "CBCT": ids["renamed-output"], "Force": True,
+                                                          "RTSTRUCT": None}, 400,
+         "is a DISC output (Contributing Equipment"),
     ]
     table = [(what, "POST", "/disc/register", body, status, text) for what, body, status, text in rows]
     table += [
@@ -189,8 +198,6 @@ def job_failure_rows(ids, fast):
     """(what, body, text of the job's Error): well-formed requests whose job must fail."""
     ct, cbct = ids["ct"], ids["cbct"]
     return [
-        ("renamed DISC output (Contributing Equipment)", {"CT": ct, "CBCT": ids["renamed-output"], "Force": True,
-                                                          "RTSTRUCT": None, "Parameters": fast}, "is a DISC output"),
         ("CBCT 2 m away in the CT's frame", {"CT": ct, "CBCT": ids["far-same-frame"], "Parameters": fast},
          "share their frame of reference"),
         ("rigid result beyond the bound", {"CT": ct, "CBCT": cbct, "Parameters": dict(
@@ -238,29 +245,53 @@ def check_bounded_wait(api, server, ids):
         server.wait_job(job_id, 60)
 
 
+def check_forward_not_submitted(api, server, content):
+    print("A forward that cannot be submitted leaves the registration committed, and says why")
+    forward = content.get("Forward", {})
+    api.check(forward.get("Submitted") is False and NO_PEER in forward.get("Error", ""),
+              "the job's Forward names the unknown peer: %s" % json.dumps(forward)[:200])
+    listed = server.get("/disc/registrations?cbct=" + content["CBCT"])
+    api.check([r["State"] for r in listed if r["CorrectedCBCT"] == content["CorrectedCBCT"]] == ["committed"],
+              "the registration stands")
+    events = [e for e in server.get("/disc/status")["Events"] if e["Series"] == content["CBCT"]]
+    api.check(any(e["Outcome"] == "failed" and "not forwarded to " + NO_PEER in e["Reason"] for e in events),
+              "/disc/status lists the failed forward")
+
+
 def check_stop_while_waiting(api, server, process, ids):
-    print("SIGTERM stops Orthanc while synchronous requests wait")
+    print("SIGTERM while synchronous requests wait (DISC.SynchronousTimeout %d s): answered 503, Orthanc exits"
+          % LONG_SYNCHRONOUS_TIMEOUT)
+    answers = []
 
     def post():
         try:
-            server.request("POST", "/disc/register", {"CT": ids["ct"], "CBCT": ids["cbct"], "Synchronous": True,
-                                                      "Force": True, "Parameters": ENDLESS})
-        except OSError:
-            pass  # the server went away under the request: what this check is about
-    threads = [threading.Thread(target=post) for _ in range(3)]
+            answers.append(server.request("POST", "/disc/register", {
+                "CT": ids["ct"], "CBCT": ids["cbct"], "Synchronous": True, "Force": True, "Parameters": ENDLESS}))
+        except OSError as error:
+            answers.append((None, str(error)))  # the server went away under the request
+    # Two of the three HTTP threads wait; the third answers the polling.
+    threads = [threading.Thread(target=post, daemon=True) for _ in range(2)]
     running = len([j for j in server.jobs() if j["State"] == "Running"])
     for t in threads:
-        t.daemon = True
         t.start()
-    api.wait_for(lambda: len([j for j in server.jobs() if j["State"] == "Running"]) >= running + 3, 60,
-                 "three running jobs")
+    api.wait_for(lambda: len([j for j in server.jobs() if j["State"] == "Running"]) >= running + 2, 60,
+                 "two running jobs")
+    started = time.time()
     process.send_signal(signal.SIGTERM)
     try:
-        process.wait(timeout=60)
+        process.wait(timeout=STOP_BOUND)
     except subprocess.TimeoutExpired:
         process.kill()
         process.wait()
-    api.check(process.returncode == 0, "Orthanc stopped on SIGTERM (exit code %s, no SIGKILL)" % process.returncode)
+    elapsed = time.time() - started
+    for t in threads:
+        t.join(10)
+    api.check(process.returncode == 0, "Orthanc exited on SIGTERM within %d s (exit code %s after %.1f s, no SIGKILL)"
+              % (STOP_BOUND, process.returncode, elapsed))
+    statuses = [status for status, _ in answers]
+    api.check(statuses == [503, 503] and all(a.get("ID") and "resumes" in a.get("Message", "")
+                                             for _, a in answers if isinstance(a, dict)),
+              "both waiting requests were answered 503 with their job (%s)" % [str(a)[:120] for a in answers])
 
 
 def stored_ids(server, case_ids, content):
@@ -280,8 +311,8 @@ def run(api, case, work, plugin, http_port, dicom_port):
     print("Bad inputs (#12): each answered as the table says, nothing written, Orthanc alive")
     base = "http://127.0.0.1:%d" % http_port
     server = Server(api, base)
-    log = os.path.join(work, "inputs-orthanc.log")
-    process = api.start_orthanc(write_configuration(work, plugin, http_port, dicom_port), log, base)
+    logs = [os.path.join(work, "inputs-orthanc-%d.log" % n) for n in (1, 2)]
+    process = api.start_orthanc(write_configuration(work, plugin, http_port, dicom_port), logs[0], base)
     fast = api.FAST_PARAMETERS
     try:
         case_ids = {name: server.upload(os.path.join(case, name))
@@ -330,16 +361,22 @@ def run(api, case, work, plugin, http_port, dicom_port):
             status, answer = server.request("POST", "/disc/register", body)
             job = server.wait_job(answer["ID"])
             api.check(job["State"] == "Success", "%s: registered (%s)" % (what, job["Content"].get("Error", "")))
+        check_forward_not_submitted(api, server, job["Content"])
 
         check_bounded_wait(api, server, ids)
+        api.stop_orthanc(process)
+        process = api.start_orthanc(write_configuration(work, plugin, http_port, dicom_port, LONG_SYNCHRONOUS_TIMEOUT),
+                                    logs[1], base)
         check_stop_while_waiting(api, server, process, ids)
     except Exception as error:  # a broken step is a failure, never a crash of the runner
         api.check(False, "bad inputs: unexpected error: %s" % error)
     finally:
         api.stop_orthanc(process)
-    with open(log) as f:
-        api.check(not [l for l in f if "Segmentation" in l or "terminate called" in l],
-                  "bad inputs: no crash in the Orthanc log")
+    for log in logs:
+        if os.path.exists(log):
+            with open(log) as f:
+                api.check(not [l for l in f if "Segmentation" in l or "terminate called" in l],
+                          "bad inputs: no crash in %s" % os.path.basename(log))
 
 
 def write_derived(mode, source, target):
