@@ -6,6 +6,8 @@
 //                           DIR/cbct-gap (the same, described as a CBCT),
 //                           DIR/cbct-wide (a 512-wide CBCT of a second fraction whose field of
 //                           view cuts a structure) and DIR/cbct-wide.json (that field of view)
+//   patients DIR COUNT    the study (CT, CBCT, RTSTRUCT) of COUNT more patients, DIR/patient-K/
+//                         {ct,cbct,rtstruct} for K = 1..COUNT (PatientID DISC-SOAK-K), for the soak
 //   dice DIR RTSTRUCT     Dice of each propagated structure (RTSTRUCT file on the CBCT) against
 //                         the known truth on the CBCT grid, one JSON object on stdout
 #include "DicomFiles.h"
@@ -72,6 +74,22 @@ namespace
     return 0;
   }
 
+  int MakePatients(const std::string& dir, int count)
+  {
+    for (int k = 1; k <= count; k++)
+    {
+      disc::SyntheticStudyOptions options;
+      options.patientId = "DISC-SOAK-" + std::to_string(k);
+      options.patientName = "Soak^Patient " + std::to_string(k);
+      const disc::SyntheticStudy study = disc::MakeSyntheticStudy(options);  // new UIDs each time
+      const std::string patient = dir + "/patient-" + std::to_string(k);
+      disc::WriteInstances(study.ct.instances, patient + "/ct", "ct");
+      disc::WriteInstances(study.cbct.instances, patient + "/cbct", "cbct");
+      disc::WriteInstances({study.structureSet}, patient + "/rtstruct", "rtstruct");
+    }
+    return 0;
+  }
+
   int DiceOf(const std::string& dir, const std::string& rtstructPath)
   {
     const disc::SyntheticStudy study = disc::MakeSyntheticStudy();
@@ -103,11 +121,15 @@ int main(int argc, char** argv)
     {
       return Make(argv[2]);
     }
+    if (command == "patients" && argc == 4)
+    {
+      return MakePatients(argv[2], std::stoi(argv[3]));
+    }
     if (command == "dice" && argc == 4)
     {
       return DiceOf(argv[2], argv[3]);
     }
-    std::cerr << "usage: disc-integration-case make DIR | dice DIR RTSTRUCT_FILE" << std::endl;
+    std::cerr << "usage: disc-integration-case make DIR | patients DIR COUNT | dice DIR RTSTRUCT_FILE" << std::endl;
     return 2;
   }
   catch (const std::exception& e)

@@ -1,14 +1,15 @@
 """Fault injection against a real Orthanc with the plugin (issue #12): for each stage of a job
 (rigid, deformable, writing, storing) the job is cancelled and, separately, Orthanc is killed
 (SIGKILL, by the PID this script started) and restarted on the same storage; then nothing partial
-may be visible, no debris left, and the CBCT registered exactly once. Also: a request and the
-automation for the same CBCT, a series arriving in two bursts, deleting and re-sending a CBCT,
-a CBCT stored just before a stop, SIGTERM during the deformable stage, and a small soak over a
-restart. Each CBCT is a copy of the synthetic one with new UIDs (clone_series.py).
+may be visible, no debris left, the CBCT registered exactly once, and the peer the outputs are
+forwarded to ("ForwardTo", a plain Orthanc by C-STORE) holds only committed outputs. Also: a
+request and the automation for the same CBCT, a series arriving in two bursts, deleting and
+re-sending a CBCT, a CBCT stored just before a stop, SIGTERM during the deformable stage. Each CBCT
+is a copy of the synthetic one with new UIDs (clone_series.py). (The soak is soak_checks.py.)
 
 run(api, build, work, plugin, case) is called by run_integration.py; `api` is that module
 (check, request, wait_for, start_orthanc, stop_orthanc). Its own Orthanc takes the ports 4 above
-run_integration's.
+run_integration's, its peer the ports 5 above.
 """
 
 import json
@@ -34,31 +35,39 @@ WIDE_RIGID = dict(WIDE, Rigid={"Levels": 1, "IterationsPerLevel": 20, "SamplingF
 STAGES = [("rigid", "rigid alignment", WIDE_RIGID), ("deformable", "deformable registration", None),
           ("writing", "writing the results", WIDE), ("storing", "storing the results", WIDE)]
 JOB_TIMEOUT = 180
+PEER = "DISCFAULTPEER"
+PEER_OFFSET = 5
 
 
 class Server:
-    """One Orthanc with the plugin on its own ports and storage, restarted on the same storage."""
+    """One Orthanc with the plugin on its own ports (`offset` above run_integration's) and storage,
+    restarted on the same storage; `disc` adds to (or replaces) its "DISC" settings, `orthanc` to
+    Orthanc's."""
 
-    def __init__(self, api, work, plugin):
+    def __init__(self, api, work, plugin, name="faults", offset=4, disc=None, orthanc=None):
         self.api = api
         self.work = work
-        self.http_port = api.HTTP_PORT + 4
+        self.name = name
+        self.http_port = api.HTTP_PORT + offset
         self.base = "http://127.0.0.1:%d" % self.http_port
         self.starts = 0
         self.process = None
-        self.config = os.path.join(work, "faults.json")
+        self.config = os.path.join(work, name + ".json")
+        settings = {"AutomaticProcessing": True, "Device": "cpu", "ConcurrentJobs": 1, "RegGridSpacing": 0,
+                    "Parameters": PARAMETERS}
+        settings.update(disc or {})
+        config = {"Name": "DISC-" + name, "StorageDirectory": os.path.join(work, name + "-storage"),
+                  "IndexDirectory": os.path.join(work, name + "-storage"), "HttpPort": self.http_port,
+                  "DicomPort": api.DICOM_PORT + offset, "RemoteAccessAllowed": False,
+                  "AuthenticationEnabled": False, "StableAge": 2, "ConcurrentJobs": 2,
+                  "JobsHistorySize": 1000, "Plugins": [plugin], "DISC": settings}
+        config.update(orthanc or {})
         with open(self.config, "w") as f:
-            json.dump({"Name": "DISC-faults", "StorageDirectory": os.path.join(work, "fault-storage"),
-                       "IndexDirectory": os.path.join(work, "fault-storage"), "HttpPort": self.http_port,
-                       "DicomPort": api.DICOM_PORT + 4, "RemoteAccessAllowed": False,
-                       "AuthenticationEnabled": False, "StableAge": 2, "ConcurrentJobs": 2,
-                       "JobsHistorySize": 1000, "Plugins": [plugin],
-                       "DISC": {"AutomaticProcessing": True, "Device": "cpu", "ConcurrentJobs": 1,
-                                "RegGridSpacing": 0, "Parameters": PARAMETERS}}, f, indent=2)
+            json.dump(config, f, indent=2)
 
     def start(self):
         self.starts += 1
-        self.log = os.path.join(self.work, "faults-%d.log" % self.starts)
+        self.log = os.path.join(self.work, "%s-%d.log" % (self.name, self.starts))
         self.process = self.api.start_orthanc(self.config, self.log, self.base)
 
     def kill(self, sig=signal.SIGKILL):
@@ -88,12 +97,37 @@ class Server:
         return self.get("/disc/registrations?cbct=" + cbct)
 
 
+class Peer:
+    """A plain Orthanc (no plugin) receiving the fault server's forwarded outputs by C-STORE; the
+    same series has the same Orthanc identifier on both (a hash of its DICOM UIDs)."""
+
+    def __init__(self, api, work, offset=PEER_OFFSET):
+        self.api = api
+        self.base = "http://127.0.0.1:%d" % (api.HTTP_PORT + offset)
+        self.log = os.path.join(work, "faults-peer.log")
+        self.config = os.path.join(work, "faults-peer.json")
+        self.dicom = [PEER, "127.0.0.1", api.DICOM_PORT + offset]
+        with open(self.config, "w") as f:
+            json.dump({"Name": PEER, "StorageDirectory": os.path.join(work, "faults-peer-storage"),
+                       "IndexDirectory": os.path.join(work, "faults-peer-storage"),
+                       "HttpPort": api.HTTP_PORT + offset, "DicomPort": api.DICOM_PORT + offset, "DicomAet": PEER,
+                       "RemoteAccessAllowed": False, "AuthenticationEnabled": False, "Plugins": []}, f, indent=2)
+        self.process = api.start_orthanc(self.config, self.log, self.base)
+
+    def series(self):
+        return self.api.get("/series", self.base)
+
+    def stop(self):
+        self.api.stop_orthanc(self.process)
+
+
 class Study:
     """The CT and RTSTRUCT, uploaded once; new CBCTs of the same patient on demand."""
 
-    def __init__(self, server, case, work):
-        self.server, self.case, self.work = server, case, work
+    def __init__(self, server, case, work, peer=None):
+        self.server, self.case, self.work, self.peer = server, case, work, peer
         self.sources = set()  # Orthanc series identifiers the checks sent
+        self.outputs = set()  # every output series a listed registration ever had
         self.count = 0
         self.ct = self.upload(self.files(os.path.join(case, "ct")))
         self.upload(self.files(os.path.join(case, "rtstruct")))
@@ -143,12 +177,15 @@ def output_series(registration):
 
 def check_store(api, server, study, what):
     """Nothing partial visible, no debris: every series is a source or an output of a listed
-    registration, every mark says committed, every listed corrected CBCT is complete."""
+    registration, every mark says committed, every listed corrected CBCT is complete; the peer
+    holds nothing but outputs of registrations listed here (a cancelled or killed job sent none)."""
+    at_peer = study.peer.series() if study.peer else []  # before the listing: forwards follow commits
     listed = server.get("/disc/registrations")
     outputs = {}
     for registration in listed:
         for series in output_series(registration):
             outputs[series] = registration
+    study.outputs.update(outputs)
     stray, pending = [], []
     for series in server.get("/series"):
         status, mark = server.request("GET", "/series/%s/metadata/%d" % (series, OUTPUT_MARK))
@@ -160,6 +197,10 @@ def check_store(api, server, study, what):
                    for r in listed)
     api.check(not stray and not pending and complete,
               "%s: no partial output, no debris (unlisted %s, pending %s)" % (what, stray, pending))
+    if study.peer:
+        uncommitted = [series for series in at_peer if series not in study.outputs]
+        api.check(not uncommitted, "%s: the peer holds only committed outputs (%d series; others: %s)"
+                  % (what, len(at_peer), uncommitted))
 
 
 def wait_registered(api, server, cbct, what, count=1):
@@ -246,6 +287,7 @@ def request_and_automation(api, server, study):
     listed = wait_registered(api, server, cbct, "forced", 2)
     api.check(sorted(r["State"] for r in listed) == ["committed", "superseded"],
               "the forced registration supersedes the first")
+    check_store(api, server, study, "request and automation")
     return cbct
 
 
@@ -287,24 +329,14 @@ def stored_before_stop(api, server, study):
     check_store(api, server, study, "stored before the stop")
 
 
-def soak(api, server, study, count=6):
-    print("Soak: %d CBCT arrivals over a restart, each registered once" % count)
-    first = [study.send_cbct() for _ in range(count // 2)]
-    time.sleep(3)
-    server.restart(signal.SIGKILL)
-    second = [study.send_cbct() for _ in range(count - count // 2)]
-    for cbct in first + second:
-        wait_registered(api, server, cbct, "soak CBCT %s" % cbct[:8])
-    check_store(api, server, study, "soak")
-
-
 def run(api, build, work, plugin, case):
     print("Fault injection: cancel and kill -9 in every stage, restarts, repeats")
     started = time.time()
-    server = Server(api, work, plugin)
+    peer = Peer(api, work)
+    server = Server(api, work, plugin, disc={"ForwardTo": PEER}, orthanc={"DicomModalities": {PEER: peer.dicom}})
     server.start()
     try:
-        study = Study(server, case, work)
+        study = Study(server, case, work, peer)
         for stage, text, parameters in STAGES:
             print("Cancel, then SIGKILL, in the %s stage" % stage)
             cancel_in(api, server, study, stage, text, parameters)
@@ -315,9 +347,9 @@ def run(api, build, work, plugin, case):
         delete_and_resend(api, server, study, cbct)
         two_bursts(api, server, study)
         stored_before_stop(api, server, study)
-        soak(api, server, study)
     except Exception as error:  # a broken step is a failure, never a crash of the runner
         api.check(False, "fault injection: unexpected error: %s" % error)
     finally:
         server.kill(signal.SIGTERM)
+        peer.stop()
     print("fault injection took %.0f s" % (time.time() - started))

@@ -226,10 +226,13 @@ def test_clipped_structures(api, case, work):
 
 
 def test_forward(api, content, peer):
-    print("The outputs are forwarded to the peer named by ForwardTo")
+    print("The committed outputs are forwarded to the peer named by ForwardTo, by a job of Orthanc's")
     forward = content.get("Forward", {})
-    api.check(forward.get("Success") is True and forward.get("Via") == "modality",
+    api.check(forward.get("Submitted") is True and forward.get("Via") == "modality" and forward.get("Job"),
               "job content: Forward %s" % json.dumps(forward)[:300])
+    transfer = api.wait_job(forward.get("Job", "none"), 120)
+    api.check(transfer["Type"] == "DicomModalityStore" and transfer["State"] == "Success",
+              "the transfer job %s: %s %s" % (forward.get("Job"), transfer["Type"], transfer["State"]))
     expected = {api.get("/series/%s" % content[key])["MainDicomTags"]["SeriesInstanceUID"]
                 for key in ("CorrectedCBCT", "RegistrationSeries", "RTSTRUCTSeries")}
     received = {peer("/series/%s" % s)["MainDicomTags"]["SeriesInstanceUID"] for s in peer("/series")}

@@ -10,7 +10,8 @@ study with disc-integration-case; sends the CT and RTSTRUCT by POST /instances a
 C-STORE (storescu) so that the automatic path runs; then checks jobs, outputs (dciodvfy, Dice
 against the truth), the REST API's answers and errors, cancellation, and that an unusable series
 fails with nothing written; outputs_checks.py checks what the outputs are worth downstream;
-fault_checks.py (its own Orthanc, 4 ports above) cancels and kills jobs in every stage and restarts.
+fault_checks.py (its own Orthanc, 4 ports above, its peer 5 above) cancels and kills jobs in every
+stage and restarts; soak_checks.py (8 ports above) sends 20 CBCTs of 10 patients over two restarts.
 Python standard library only; outputs_checks.py runs reg_reader.py with Debian's python3 (pydicom).
 """
 
@@ -31,6 +32,7 @@ import fault_checks
 import inputs_checks
 import outputs_checks
 import review_checks
+import soak_checks
 
 HTTP_PORT = int(os.environ.get("DISC_TEST_HTTP_PORT", "18042"))
 DICOM_PORT = int(os.environ.get("DISC_TEST_DICOM_PORT", "14242"))
@@ -430,6 +432,7 @@ def main():
     check(process.returncode == 0, "Orthanc stopped cleanly in %.1f s (exit code %s)"
           % (time.time() - stopping, process.returncode))
     fault_checks.run(api, BUILD, work, plugin, case)
+    soak_checks.run(api, BUILD, work, plugin)
     inputs_checks.run(api, case, work, plugin, HTTP_PORT + 6, DICOM_PORT + 6)
 
     with open(log) as f:
