@@ -4,8 +4,9 @@
 may be visible, no debris left, the CBCT registered exactly once, and the peer the outputs are
 forwarded to ("ForwardTo", a plain Orthanc by C-STORE) holds only committed outputs. Also: a
 request and the automation for the same CBCT, a series arriving in two bursts, deleting and
-re-sending a CBCT, a CBCT stored just before a stop, SIGTERM during the deformable stage. Each CBCT
-is a copy of the synthetic one with new UIDs (clone_series.py). (The soak is soak_checks.py.)
+re-sending a CBCT, a CBCT stored just before a stop, SIGTERM during the deformable stage, and a
+transfer failing on a peer that is down. Each CBCT is a copy of the synthetic one with new UIDs
+(clone_series.py). (The soak is soak_checks.py.)
 
 run(api, build, work, plugin, case) is called by run_integration.py; `api` is that module
 (check, request, wait_for, start_orthanc, stop_orthanc). Its own Orthanc takes the ports 4 above
@@ -329,6 +330,23 @@ def stored_before_stop(api, server, study):
     check_store(api, server, study, "stored before the stop")
 
 
+def peer_down(api, server, study):
+    print("A transfer that fails (the peer is down) leaves the registration committed, its job says so")
+    study.peer.stop()
+    study.peer = None
+    cbct = study.send_cbct()
+    listed = wait_registered(api, server, cbct, "peer down")
+    jobs = [j for j in server.jobs_of(cbct) if j["State"] == "Success"]
+    forward = jobs[0]["Content"].get("Forward", {}) if jobs else {}
+    transfer = api.wait_for(lambda: (lambda j: j if j["State"] in ("Success", "Failure") else None)(
+        server.get("/jobs/" + forward.get("Job", "none"))), 60, "the transfer job") if forward.get("Job") else {}
+    api.check([r["State"] for r in listed] == ["committed"] and forward.get("Submitted") is True and
+              transfer.get("State") == "Failure",
+              "peer down: committed, the transfer %s submitted and failed (%s)"
+              % (forward.get("Job"), transfer.get("ErrorDetails", transfer.get("ErrorDescription"))))
+    check_store(api, server, study, "peer down")
+
+
 def run(api, build, work, plugin, case):
     print("Fault injection: cancel and kill -9 in every stage, restarts, repeats")
     started = time.time()
@@ -347,6 +365,7 @@ def run(api, build, work, plugin, case):
         delete_and_resend(api, server, study, cbct)
         two_bursts(api, server, study)
         stored_before_stop(api, server, study)
+        peer_down(api, server, study)
     except Exception as error:  # a broken step is a failure, never a crash of the runner
         api.check(False, "fault injection: unexpected error: %s" % error)
     finally:
