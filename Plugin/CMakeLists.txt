@@ -29,6 +29,7 @@ add_library(disc_plugin_core STATIC
   AutoTrigger.cpp
   JobOutcome.cpp
   SynchronousWaits.cpp
+  ForwardFollower.cpp
   InputLimits.cpp
 )
 target_include_directories(disc_plugin_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -14,6 +14,22 @@ namespace disc
     const int32_t kRegistryProperty = 5466;
     const std::chrono::seconds kRecoveryWait(60);
     const std::chrono::seconds kAnswerWait(5);  // for the synchronous requests to answer at a stop
+    const std::chrono::seconds kForwardPoll(1);
+
+    std::string TransferState(const std::string& jobId, std::string& error)
+    {
+      Json::Value job;
+      if (!RestGetJsonIfExists(job, "/jobs/" + jobId))
+      {
+        return std::string();
+      }
+      error = job["ErrorDescription"].asString();
+      if (!job["ErrorDetails"].asString().empty())
+      {
+        error += " (" + job["ErrorDetails"].asString() + ")";
+      }
+      return job["State"].asString();
+    }
 
     std::unique_ptr<DiscPlugin> plugin_;
 
@@ -43,6 +59,12 @@ namespace disc
   DiscPlugin::DiscPlugin(Configuration config) :
     config_(std::move(config)),
     registry_(&store_, SaveRegistryIndex),
+    forwards_(TransferState,
+              [this](const std::string& cbct, const std::string& reason) {
+                LogWarning(reason);
+                events_.Record("failed", cbct, reason);
+              },
+              kForwardPoll),
     trigger_(store_, config_, registry_, events_,
              [this](const RegistrationRequest& request) { return Submit(request, true).isNew; },
              [](LogLevel level, const std::string& message) {
@@ -161,7 +183,7 @@ namespace disc
   {
     Submitted submitted;
     submitted.outcome = std::make_shared<JobOutcome>();
-    std::unique_ptr<OrthancJob> job(new RegistrationJob(request, entry, config_, registry_, store_, events_,
+    std::unique_ptr<OrthancJob> job(new RegistrationJob(request, entry, config_, registry_, store_, events_, forwards_,
                                                         automatic, submitted.outcome));
     try
     {
@@ -285,6 +307,7 @@ namespace disc
   void DiscPlugin::OnOrthancStopped()
   {
     waits_.Stop(kAnswerWait);  // before Orthanc's HTTP server stops: its waiters answer now
+    forwards_.Stop();
     background_.Stop();
     trigger_.Stop();
   }

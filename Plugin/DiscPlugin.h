@@ -10,6 +10,7 @@
 // never registered to the automatic trigger; the trigger starts after it.
 #include "AutoTrigger.h"
 #include "BackgroundTasks.h"
+#include "ForwardFollower.h"
 #include "Configuration.h"
 #include "JobOutcome.h"
 #include "OrthancApi.h"
@@ -86,6 +87,7 @@ namespace disc
     OrthancStore store_;
     ResultRegistry registry_;
     AutomationEvents events_;
+    ForwardFollower forwards_;  // the transfers to "ForwardTo", until they end
     AutoTrigger trigger_;
     BackgroundTasks background_;  // start-up recovery, then saves after deletions
     std::mutex recoveredMutex_;

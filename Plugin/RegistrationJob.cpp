@@ -156,7 +156,7 @@ namespace disc
 
   RegistrationJob::RegistrationJob(RegistrationRequest request, RegistrationEntry entry, const Configuration& config,
                                    ResultRegistry& registry, IResultStore& store, AutomationEvents& events,
-                                   bool automatic, std::shared_ptr<JobOutcome> outcome) :
+                                   ForwardFollower& forwards, bool automatic, std::shared_ptr<JobOutcome> outcome) :
     OrthancJob(kJobType),
     request_(std::move(request)),
     entry_(std::move(entry)),
@@ -165,6 +165,7 @@ namespace disc
     registry_(registry),
     store_(store),
     events_(events),
+    forwards_(forwards),
     automatic_(automatic),
     outcome_(std::move(outcome))
   {
@@ -456,6 +457,7 @@ namespace disc
     {
       LogInfo("results of CBCT " + request_.cbct.id + " sent to " + forwardTo_ + " by job " +
               content_["Forward"]["Job"].asString());
+      forwards_.Follow(content_["Forward"]["Job"].asString(), request_.cbct.id, forwardTo_);  // a later failure
       return;
     }
     // The registration stands: the failure is the job's "Forward", a warning and an event.

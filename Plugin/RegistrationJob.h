@@ -17,6 +17,7 @@
 // "Error" (the reason) and "ErrorKind".
 #include "AutomationEvents.h"
 #include "Configuration.h"
+#include "ForwardFollower.h"
 #include "JobOutcome.h"
 #include "OrthancJob.h"
 #include "RegistrationRequest.h"
@@ -36,11 +37,12 @@ namespace disc
   public:
     // `entry` is the registry entry this job fulfils (claimed by the caller); `config` gives the
     // outputs' descriptions, the REG grid and the peer to forward to; `store` marks and removes
-    // outputs; a failed automatic job is recorded in `events`; `outcome` receives the job's end
-    // (success or failure) for a synchronous request.
+    // outputs; a failed automatic job or forward is recorded in `events`; `forwards` follows the
+    // transfer once submitted; `outcome` receives the job's end (success or failure) for a
+    // synchronous request.
     RegistrationJob(RegistrationRequest request, RegistrationEntry entry, const Configuration& config,
-                    ResultRegistry& registry, IResultStore& store, AutomationEvents& events, bool automatic,
-                    std::shared_ptr<JobOutcome> outcome);
+                    ResultRegistry& registry, IResultStore& store, AutomationEvents& events,
+                    ForwardFollower& forwards, bool automatic, std::shared_ptr<JobOutcome> outcome);
     ~RegistrationJob() override;
 
     // How many registrations run at once; more jobs wait (cancellable) for a slot.
@@ -81,6 +83,7 @@ namespace disc
     ResultRegistry& registry_;
     IResultStore& store_;
     AutomationEvents& events_;
+    ForwardFollower& forwards_;
     const bool automatic_;
     const std::shared_ptr<JobOutcome> outcome_;
 

@@ -344,6 +344,16 @@ def peer_down(api, server, study):
               transfer.get("State") == "Failure",
               "peer down: committed, the transfer %s submitted and failed (%s)"
               % (forward.get("Job"), transfer.get("ErrorDetails", transfer.get("ErrorDescription"))))
+
+    def listed_event():
+        return [e for e in server.get("/disc/status")["Events"]
+                if e["Series"] == cbct and e["Outcome"] == "failed" and "not forwarded" in e["Reason"]]
+    try:
+        events = api.wait_for(listed_event, 30, "the failed transfer in /disc/status")
+    except RuntimeError:
+        events = []
+    api.check(len(events) == 1, "peer down: /disc/status lists the failed transfer once (%s)"
+              % (events[0]["Reason"][:160] if events else "nothing"))
     check_store(api, server, study, "peer down")
 
 

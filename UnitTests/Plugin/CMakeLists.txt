@@ -16,6 +16,7 @@ add_executable(disc-plugin-tests
   AutoTriggerTests.cpp
   JobOutcomeTests.cpp
   SynchronousWaitsTests.cpp
+  ForwardFollowerTests.cpp
   RequestFuzzTests.cpp
 )
 target_include_directories(disc-plugin-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
