@@ -126,8 +126,9 @@ def run(api, build, work, plugin):
                   % (len(once), len(cbcts), {c[:8]: [r["State"] for r in listed[c]] for c in cbcts if c not in once}))
         outputs = outputs_by_cbct(server)
         three = [c for c in cbcts if len(outputs.get(c, [])) == 3 and all(s == "committed" for _, s in outputs[c])]
+        others = {c[:8]: outputs.get(c, []) for c in cbcts if c not in three}
         api.check(len(three) == len(cbcts), "soak: %d of %d CBCTs have exactly three output series, committed "
-                  "(others: %s)" % (len(three), len(cbcts), {c[:8]: outputs.get(c, []) for c in cbcts if c not in three}))
+                  "(others: %s)" % (len(three), len(cbcts), others))
         api.check(not set(outputs) - set(cbcts), "soak: no output of another series")
         fault_checks.check_store(api, server, sources, "soak")
     except Exception as error:  # a broken step is a failure, never a crash of the runner

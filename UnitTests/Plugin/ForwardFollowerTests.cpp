@@ -61,8 +61,9 @@ namespace disc
     ASSERT_TRUE(WaitUntilFollowing(follower, 1));  // only "running" is left
     follower.Stop();
     ASSERT_EQ(1u, jobs.reports.size());
-    EXPECT_NE(std::string::npos, jobs.reports[0].find("cbct-2: results of CBCT cbct-2 not forwarded to PEER")) << jobs.reports[0];
-    EXPECT_NE(std::string::npos, jobs.reports[0].find("transfer job bad failed: connection refused")) << jobs.reports[0];
+    const std::string& report = jobs.reports[0];
+    EXPECT_NE(std::string::npos, report.find("cbct-2: results of CBCT cbct-2 not forwarded to PEER")) << report;
+    EXPECT_NE(std::string::npos, report.find("transfer job bad failed: connection refused")) << report;
   }
 
   TEST(ForwardFollower, StopIsPromptAndLaterTransfersAreIgnored)

@@ -71,7 +71,8 @@ namespace disc
                                                    "Varian Medical Systems");
         corrected.imageType = "DERIVED\\SECONDARY\\AXIAL";
         // Renamed and made ORIGINAL by another system: only the equipment tells / only the mark.
-        StoredSeries& renamed = store_.AddSeries(Id("renamed"), "p1", "CT", "CBCT fx1 renamed", "Varian Medical Systems");
+        StoredSeries& renamed =
+          store_.AddSeries(Id("renamed"), "p1", "CT", "CBCT fx1 renamed", "Varian Medical Systems");
         renamed.contributingManufacturers = {"Varian Medical Systems", "DISC-Orthanc"};
         StoredSeries& marked = store_.AddSeries(Id("marked"), "p1", "CT", "CBCT fx1 renamed", "Varian Medical Systems");
         marked.hasOutputMark = true;
