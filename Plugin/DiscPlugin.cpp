@@ -83,6 +83,10 @@ namespace disc
 
   DiscPlugin::~DiscPlugin()
   {
+    if (stopper_.joinable())
+    {
+      stopper_.join();
+    }
     background_.Stop();
     trigger_.Stop();
   }
@@ -308,8 +312,13 @@ namespace disc
   {
     waits_.Stop(kAnswerWait);  // before Orthanc's HTTP server stops: its waiters answer now
     forwards_.Stop();
-    background_.Stop();
-    trigger_.Stop();
+    // Joined elsewhere: Orthanc holds its change-callback lock while it calls us, and submitting
+    // a job takes that lock (JobSubmitted is signalled on the submitting thread), so joining the
+    // trigger or the recovery here, while one submits a job, would never return.
+    stopper_ = std::thread([this] {
+      background_.Stop();
+      trigger_.Stop();
+    });
   }
 
   void DiscPlugin::OnStableSeries(const std::string& seriesId)

@@ -10,8 +10,8 @@
 // never registered to the automatic trigger; the trigger starts after it.
 #include "AutoTrigger.h"
 #include "BackgroundTasks.h"
-#include "ForwardFollower.h"
 #include "Configuration.h"
+#include "ForwardFollower.h"
 #include "JobOutcome.h"
 #include "OrthancApi.h"
 #include "OrthancStore.h"
@@ -24,6 +24,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 
 namespace disc
 {
@@ -96,6 +97,7 @@ namespace disc
     std::mutex outcomesMutex_;
     std::map<std::string, std::shared_ptr<JobOutcome>> outcomes_;  // by entry, for repeated synchronous requests
     SynchronousWaits waits_;
+    std::thread stopper_;  // stops the trigger and the recovery once Orthanc stops (OnOrthancStopped)
   };
 
   void CreatePlugin(Configuration config);
