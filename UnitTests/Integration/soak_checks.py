@@ -6,10 +6,13 @@ marked committed, and no series but the sources and those outputs (no debris, no
 run(api, build, work, plugin) is called by run_integration.py; `api` is that module. Its Orthanc
 (fault_checks.Server, automatic processing) takes the ports 8 above run_integration's. Each
 patient is a synthetic study of its own (disc-integration-case patients), its second CBCT a copy
-with new UIDs (clone_series.py); tiny images and few iterations keep a job to about a second.
+with new UIDs (clone_series.py); the tiny images and fault_checks.PARAMETERS make a job of about a
+second whose deformable stage polling can catch: each signal comes while a job is in it, so that
+the restart must resubmit at least that registration.
 """
 
 import os
+import re
 import signal
 import subprocess
 import time
@@ -19,8 +22,6 @@ import fault_checks
 PATIENTS = 10
 # Sent in three batches: Orthanc is killed during the first batch's jobs, stopped during the second's.
 BATCHES = (7, 7, 6)
-PARAMETERS = {"Levels": 1, "MaxIterationsPerLevel": 20,
-              "Rigid": {"Levels": 1, "IterationsPerLevel": 20, "SamplingFraction": 0.5}}
 BATCH_TIMEOUT = 120  # seconds for a batch's first registrations
 SOAK_TIMEOUT = 300   # seconds for every registration after the last restart
 
@@ -67,14 +68,28 @@ def active_jobs(server):
     return len([j for j in server.get("/jobs?expand") if j["Type"] == "DISC" and j["State"] in ("Pending", "Running")])
 
 
+def in_deformable_stage(server):
+    return [j for j in server.get("/jobs?expand") if j["Type"] == "DISC" and j["State"] == "Running" and
+            j["Content"].get("Stage", "").startswith("deformable")]
+
+
 def wait_for_progress(api, server, committed, what):
-    """Waits until two more registrations committed while jobs still run; the count of jobs left."""
+    """Waits until two more registrations committed and a job is in its deformable stage; the
+    count of jobs left."""
     try:
-        api.wait_for(lambda: len(server.get("/disc/registrations")) >= committed + 2 and active_jobs(server) > 0,
+        api.wait_for(lambda: len(server.get("/disc/registrations")) >= committed + 2 and in_deformable_stage(server),
                      BATCH_TIMEOUT, what)
     except RuntimeError as error:
         api.check(False, str(error))
     return active_jobs(server)
+
+
+def resubmitted(server):
+    """How many interrupted registrations the last start resubmitted (its start-up log line), None
+    before the start-up recovery logged it."""
+    with open(server.log) as f:
+        found = re.findall(r"(\d+) interrupted registrations resubmitted", f.read())
+    return int(found[-1]) if found else None
 
 
 def outputs_by_cbct(server):
@@ -91,7 +106,7 @@ def run(api, build, work, plugin):
     print("Soak: %d CBCT arrivals of %d patients over a kill -9 and a SIGTERM while jobs run"
           % (sum(BATCHES), PATIENTS))
     started = time.time()
-    server = fault_checks.Server(api, work, plugin, name="soak", offset=8, disc={"Parameters": PARAMETERS})
+    server = fault_checks.Server(api, work, plugin, name="soak", offset=8)
     server.start()
     sources = Sources()
     cbcts = []
@@ -110,8 +125,10 @@ def run(api, build, work, plugin):
             name = "kill -9" if sig == signal.SIGKILL else "SIGTERM"
             running = wait_for_progress(api, server, committed, "batch %d's first registrations" % (n + 1))
             code = server.restart(sig)
-            api.check(running > 0, "soak: %s while %d job(s) ran or waited, %d registration(s) committed"
-                      % (name, running, len(server.get("/disc/registrations"))))
+            api.wait_for(lambda: resubmitted(server) is not None, 60, "the start-up recovery")
+            api.check(running > 0 and resubmitted(server) >= 1,
+                      "soak: %s while %d job(s) ran or waited: %d registration(s) committed, %d resubmitted at the "
+                      "start" % (name, running, len(server.get("/disc/registrations")), resubmitted(server)))
             if sig == signal.SIGTERM:
                 api.check(code == 0, "soak: Orthanc stopped cleanly on SIGTERM (exit code %s)" % code)
         try:
