@@ -27,6 +27,9 @@ ENDLESS = {"Levels": 1, "MaxIterationsPerLevel": 100000, "StopEpsilon": 0, "Stop
 UNKNOWN_ID = "0123abcd-0123abcd-0123abcd-0123abcd-0123abcd"
 NO_PEER = "NOWHERE"  # "ForwardTo" a name Orthanc knows no modality or DICOMweb server by
 # The SynchronousTimeout of the stop check: far longer than the bound it checks Orthanc exits in.
+# (ENDLESS still converges on the small case, after about 1200 iterations, 9 s here: without the
+# wake-up Orthanc then exits too, but the waiting clients only see their connection closed, so
+# the 503 answers are what this check rests on.)
 LONG_SYNCHRONOUS_TIMEOUT = 600
 STOP_BOUND = 60
 
