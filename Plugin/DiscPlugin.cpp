@@ -13,6 +13,23 @@ namespace disc
     // Orthanc global property holding the registry's index (plugins use identifiers >= 1024).
     const int32_t kRegistryProperty = 5466;
     const std::chrono::seconds kRecoveryWait(60);
+    const std::chrono::seconds kAnswerWait(5);  // for the synchronous requests to answer at a stop
+    const std::chrono::seconds kForwardPoll(1);
+
+    std::string TransferState(const std::string& jobId, std::string& error)
+    {
+      Json::Value job;
+      if (!RestGetJsonIfExists(job, "/jobs/" + jobId))
+      {
+        return std::string();
+      }
+      error = job["ErrorDescription"].asString();
+      if (!job["ErrorDetails"].asString().empty())
+      {
+        error += " (" + job["ErrorDetails"].asString() + ")";
+      }
+      return job["State"].asString();
+    }
 
     std::unique_ptr<DiscPlugin> plugin_;
 
@@ -42,6 +59,12 @@ namespace disc
   DiscPlugin::DiscPlugin(Configuration config) :
     config_(std::move(config)),
     registry_(&store_, SaveRegistryIndex),
+    forwards_(TransferState,
+              [this](const std::string& cbct, const std::string& reason) {
+                LogWarning(reason);
+                events_.Record("failed", cbct, reason);
+              },
+              kForwardPoll),
     trigger_(store_, config_, registry_, events_,
              [this](const RegistrationRequest& request) { return Submit(request, true).isNew; },
              [](LogLevel level, const std::string& message) {
@@ -60,6 +83,10 @@ namespace disc
 
   DiscPlugin::~DiscPlugin()
   {
+    if (stopper_.joinable())
+    {
+      stopper_.join();
+    }
     background_.Stop();
     trigger_.Stop();
   }
@@ -160,7 +187,7 @@ namespace disc
   {
     Submitted submitted;
     submitted.outcome = std::make_shared<JobOutcome>();
-    std::unique_ptr<OrthancJob> job(new RegistrationJob(request, entry, config_, registry_, store_, events_,
+    std::unique_ptr<OrthancJob> job(new RegistrationJob(request, entry, config_, registry_, store_, events_, forwards_,
                                                         automatic, submitted.outcome));
     try
     {
@@ -283,8 +310,15 @@ namespace disc
 
   void DiscPlugin::OnOrthancStopped()
   {
-    background_.Stop();
-    trigger_.Stop();
+    waits_.Stop(kAnswerWait);  // before Orthanc's HTTP server stops: its waiters answer now
+    forwards_.Stop();
+    // Joined elsewhere: Orthanc holds its change-callback lock while it calls us, and submitting
+    // a job takes that lock (JobSubmitted is signalled on the submitting thread), so joining the
+    // trigger or the recovery here, while one submits a job, would never return.
+    stopper_ = std::thread([this] {
+      background_.Stop();
+      trigger_.Stop();
+    });
   }
 
   void DiscPlugin::OnStableSeries(const std::string& seriesId)

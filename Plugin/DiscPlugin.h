@@ -11,17 +11,20 @@
 #include "AutoTrigger.h"
 #include "BackgroundTasks.h"
 #include "Configuration.h"
+#include "ForwardFollower.h"
 #include "JobOutcome.h"
 #include "OrthancApi.h"
 #include "OrthancStore.h"
 #include "RegistrationRequest.h"
 #include "ResultRegistry.h"
+#include "SynchronousWaits.h"
 
 #include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+#include <thread>
 
 namespace disc
 {
@@ -46,6 +49,10 @@ namespace disc
     const AutomationEvents& GetEvents() const
     {
       return events_;
+    }
+    SynchronousWaits& GetSynchronousWaits()
+    {
+      return waits_;
     }
 
     struct Submitted
@@ -81,6 +88,7 @@ namespace disc
     OrthancStore store_;
     ResultRegistry registry_;
     AutomationEvents events_;
+    ForwardFollower forwards_;  // the transfers to "ForwardTo", until they end
     AutoTrigger trigger_;
     BackgroundTasks background_;  // start-up recovery, then saves after deletions
     std::mutex recoveredMutex_;
@@ -88,6 +96,8 @@ namespace disc
     bool recovered_ = false;
     std::mutex outcomesMutex_;
     std::map<std::string, std::shared_ptr<JobOutcome>> outcomes_;  // by entry, for repeated synchronous requests
+    SynchronousWaits waits_;
+    std::thread stopper_;  // stops the trigger and the recovery once Orthanc stops (OnOrthancStopped)
   };
 
   void CreatePlugin(Configuration config);
