@@ -13,6 +13,7 @@ add_library(disc_core STATIC
   GaussianKernel.cpp
   FieldOfView.cpp
   JacobianDeterminant.cpp
+  ImageSimilarity.cpp
   StoppingRule.cpp
   Registration.cpp
   CpuFallback.cpp

@@ -33,6 +33,19 @@ namespace disc
     }
   }
 
+  const std::vector<Stage>& AllStages()
+  {
+    static const std::vector<Stage> stages = [] {
+      std::vector<Stage> list;
+      for (const StageInfo& info : kStages)
+      {
+        list.push_back(info.stage);
+      }
+      return list;
+    }();
+    return stages;
+  }
+
   const char* ToString(Stage stage)
   {
     return Info(stage).name;

@@ -24,6 +24,7 @@ namespace disc
     Upload        // the outputs enter the PACS (plugin only)
   };
 
+  const std::vector<Stage>& AllStages();  // in the order they run
   const char* ToString(Stage stage);  // "download", "decode", "rigid", ...
   const char* Describe(Stage stage);  // "downloading the series", ... (job content, CLI)
 

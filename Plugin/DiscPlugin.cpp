@@ -1,6 +1,7 @@
 #include "DiscPlugin.h"
 
 #include "RegistrationJob.h"
+#include "ReviewApi.h"
 #include "SeriesClassifier.h"
 #include "StartupRecovery.h"
 
@@ -283,6 +284,7 @@ namespace disc
 
   void DiscPlugin::OnOrthancStopped()
   {
+    StopReviewWarmUp();
     background_.Stop();
     trigger_.Stop();
   }

@@ -1,11 +1,13 @@
 #include "RegistrationJob.h"
 
 #include "CaseMetricsJson.h"
+#include "CaseSimilarity.h"
 #include "CaseReading.h"
 #include "CaseWriting.h"
 #include "Exception.h"
 #include "RegisterCase.h"
 #include "ResultForwarder.h"
+#include "ReviewApi.h"
 #include "RunContext.h"
 
 #include <chrono>
@@ -371,6 +373,10 @@ namespace disc
       seconds.Add(stage, s);
     }
     context.CheckCancel();
+    step = Clock::now();
+    const CaseSimilarity similarity = MeasureCaseSimilarity(input.ct.image, input.cbct.image, result);
+    const double similaritySeconds = SecondsSince(step);
+    context.CheckCancel();
 
     context.Report(Stage::Encode, 0);
     step = Clock::now();
@@ -401,6 +407,8 @@ namespace disc
     content["Metrics"] = CaseMetricsJson(result, registration.ctStructures);
     content["Metrics"]["CBCTSlices"] = static_cast<Json::UInt64>(input.cbct.info.sopInstanceUids.size());
     content["Metrics"]["CTSlices"] = static_cast<Json::UInt64>(input.ct.info.sopInstanceUids.size());
+    content["Metrics"]["Similarity"] = SimilarityJson(similarity);
+    content["Metrics"]["Similarity"]["Seconds"] = similaritySeconds;
     for (size_t n = 0; n < outputs.structureObservations.size(); n++)
     {
       const std::string& label = outputs.structureObservations[n].label;
@@ -451,6 +459,7 @@ namespace disc
     UpdateContent(content_);
     UpdateProgress(1);
     outcome_->Succeed(content_);
+    WarmUpReview(content_["Registration"].asString());  // its first review then opens at once
     LogInfo("registered CBCT " + request_.cbct.id + " to CT " + request_.ct.id + " in " +
             std::to_string(content_["Seconds"].asDouble()) + " s on " + content_["Device"].asString());
     return true;

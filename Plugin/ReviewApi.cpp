@@ -1,6 +1,7 @@
 #include "ReviewApi.h"
 
 #include "AutomationEvents.h"
+#include "BackgroundTasks.h"
 #include "CaseReading.h"
 #include "DiscPlugin.h"
 #include "RegReader.h"
@@ -9,12 +10,14 @@
 #include "ReviewDecision.h"
 #include "ReviewViews.h"
 #include "RtStructReader.h"
+#include "RunContext.h"
 #include "WebApp.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <optional>
 
 namespace disc
@@ -64,20 +67,35 @@ namespace disc
       return bytes;
     }
 
+    using Clock = std::chrono::steady_clock;
+
+    double SecondsSince(Clock::time_point start)
+    {
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    }
+
     ReviewVolumes LoadVolumes(const std::string& registration)
     {
-      const auto start = std::chrono::steady_clock::now();
+      const Clock::time_point start = Clock::now();
       const Json::Value record = FindRecord(registration);
-      const DicomCase input = ReadDicomCase(SeriesFiles(record, "CT", "CT"), SeriesFiles(record, "CBCT", "CBCT"),
-                                            InstanceFile(record, "SourceRTSTRUCT", "CT's RTSTRUCT"));
-      const CtSeries corrected = ReadCtSeries(SeriesFiles(record, "CorrectedCBCT", "corrected CBCT"));
-      const DeformableRegistrationContents reg =
-        ReadDeformableRegistration(*InstanceFile(record, "Registration", "REG"));
+      const std::vector<std::string> ctFiles = SeriesFiles(record, "CT", "CT");
+      const std::vector<std::string> cbctFiles = SeriesFiles(record, "CBCT", "CBCT");
+      const std::vector<std::string> correctedFiles = SeriesFiles(record, "CorrectedCBCT", "corrected CBCT");
+      const std::optional<std::string> sourceStructures = InstanceFile(record, "SourceRTSTRUCT", "CT's RTSTRUCT");
+      const std::optional<std::string> regFile = InstanceFile(record, "Registration", "REG");
+      const std::optional<std::string> propagatedFile = InstanceFile(record, "RTSTRUCT", "propagated RTSTRUCT");
+      const double download = SecondsSince(start);
+
+      Clock::time_point step = Clock::now();
+      const DicomCase input = ReadDicomCase(ctFiles, cbctFiles, sourceStructures);
+      const CtSeries corrected = ReadCtSeries(correctedFiles);
+      const DeformableRegistrationContents reg = ReadDeformableRegistration(*regFile);
       std::optional<StructureSet> propagated;
-      if (const auto bytes = InstanceFile(record, "RTSTRUCT", "propagated RTSTRUCT"))
+      if (propagatedFile)
       {
-        propagated = ReadRtStruct(*bytes);
+        propagated = ReadRtStruct(*propagatedFile);
       }
+      const double decode = SecondsSince(step);
       ReviewInputs inputs;
       inputs.ct = &input.ct.image;
       inputs.cbct = &input.cbct.image;
@@ -87,11 +105,14 @@ namespace disc
       inputs.cbctStructures = propagated ? &propagated->structures : nullptr;
       const Json::Value& padding = record["Parameters"]["CbctPaddingValue"];
       inputs.cbctPaddingValue = padding.isNumeric() ? padding.asDouble() : NAN;
+      step = Clock::now();
       ReviewVolumes volumes = BuildReviewVolumes(inputs);
-      char line[160];
-      std::snprintf(line, sizeof(line), "review volumes of registration %s: %.0f MB in %.2f s", registration.c_str(),
-                    volumes.Bytes() / 1e6,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      const double build = SecondsSince(step);
+      char line[240];
+      std::snprintf(line, sizeof(line),
+                    "review volumes of registration %s: %.0f MB in %.2f s (download %.2f s, decoding %.2f s, "
+                    "resampling and rasterizing %.2f s)",
+                    registration.c_str(), volumes.Bytes() / 1e6, SecondsSince(start), download, decode, build);
       LogInfo(line);
       return volumes;
     }
@@ -100,6 +121,20 @@ namespace disc
     {
       static ReviewCache cache(kCachedRegistrations, LoadVolumes);
       return cache;
+    }
+
+    // One thread, so that warm-ups after a burst of jobs run one at a time.
+    struct WarmUp
+    {
+      std::mutex mutex;
+      bool stopped = false;
+      BackgroundTasks tasks;
+    };
+
+    WarmUp& WarmUps()
+    {
+      static WarmUp warmUp;
+      return warmUp;
     }
 
     std::optional<Decision> ReadDecision(const std::string& registration)
@@ -149,6 +184,21 @@ namespace disc
         p["Height"] = shape.height;
         p["PixelWidthMm"] = shape.pixelWidthMm;
         p["PixelHeightMm"] = shape.pixelHeightMm;
+      }
+      return planes;
+    }
+
+    // For each plane, the CT slice at the position of each CBCT slice (the page's CT follows the CBCT).
+    Json::Value CtSlicesOfCbctSlices(const ReviewVolumes& v)
+    {
+      Json::Value planes(Json::objectValue);
+      for (Plane plane : {Plane::Axial, Plane::Coronal, Plane::Sagittal})
+      {
+        Json::Value& slices = planes[ToString(plane)] = Json::Value(Json::arrayValue);
+        for (int index = 0; index < SliceCount(v.cbct.geometry, plane); index++)
+        {
+          slices.append(SliceAtSamePosition(v.cbct.geometry, plane, index, v.ct.geometry));
+        }
       }
       return planes;
     }
@@ -243,6 +293,7 @@ namespace disc
       const std::shared_ptr<const ReviewVolumes> v = Cache().Get(id);
       answer["CTGrid"] = GridJson(v->ct.geometry);
       answer["CBCTGrid"] = GridJson(v->cbct.geometry);
+      answer["CTSliceOfCBCTSlice"] = CtSlicesOfCbctSlices(*v);
       answer["CTStructures"] = StructuresJson(v->ctStructures);
       answer["CBCTStructures"] = StructuresJson(v->cbctStructures);
       answer["MaxDisplacementMm"] = v->maxDisplacementMm;
@@ -252,6 +303,10 @@ namespace disc
       for (const std::string& name : ViewNames())
       {
         answer["Views"].append(name);
+      }
+      for (Stage stage : AllStages())  // the record's "Stages" object comes back sorted by name
+      {
+        answer["StageOrder"].append(ToString(stage));
       }
       AnswerJson(request.output, answer);
     }
@@ -305,6 +360,37 @@ namespace disc
       LogWarning("registration " + id + " " + decision.decision + (decision.user.empty() ? "" : " by " + decision.user));
       AnswerJson(request.output, DecisionToJson(decision));
     }
+  }
+
+  void WarmUpReview(const std::string& registration)
+  {
+    WarmUp& warmUp = WarmUps();
+    std::lock_guard<std::mutex> lock(warmUp.mutex);
+    if (warmUp.stopped)
+    {
+      return;
+    }
+    warmUp.tasks.Start();
+    warmUp.tasks.Post([registration] {
+      try
+      {
+        Cache().Get(registration);
+      }
+      catch (const std::exception& e)
+      {
+        LogWarning("the review of registration " + registration + " could not be prepared: " + e.what());
+      }
+    });
+  }
+
+  void StopReviewWarmUp()
+  {
+    WarmUp& warmUp = WarmUps();
+    {
+      std::lock_guard<std::mutex> lock(warmUp.mutex);
+      warmUp.stopped = true;
+    }
+    warmUp.tasks.Stop();
   }
 
   void RegisterReviewRoutes(OrthancPluginContext* context)

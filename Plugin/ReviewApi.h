@@ -11,7 +11,15 @@
 // {reg} is the Orthanc ID of the registration's REG instance (the job content's "Registration").
 #include <orthanc/OrthancCPlugin.h>
 
+#include <string>
+
 namespace disc
 {
   void RegisterReviewRoutes(OrthancPluginContext* context);
+
+  // Builds the review volumes of a registration just committed on the review's own background
+  // thread, so that its first review does not wait for the download, decoding and resampling.
+  // Never blocks; failures are logged. Stopped (the warm-up running finishes) by StopReviewWarmUp.
+  void WarmUpReview(const std::string& registration);
+  void StopReviewWarmUp();
 }

@@ -20,7 +20,9 @@ namespace disc
     {
       DisplayVolume out(image.geometry);
       constexpr float lo = std::numeric_limits<int16_t>::min(), hi = std::numeric_limits<int16_t>::max();
-      for (size_t n = 0; n < image.voxels.size(); n++)
+      const long long count = static_cast<long long>(image.voxels.size());
+#pragma omp parallel for schedule(static)
+      for (long long n = 0; n < count; n++)
       {
         const float v = image.voxels[n];
         out.voxels[n] = static_cast<int16_t>(std::isfinite(v) ? std::lround(std::clamp(v, lo, hi)) : 0);
@@ -167,15 +169,15 @@ namespace disc
     v.corrected = ToDisplay(*in.correctedCbct);
     v.fieldOfView = EstimateCbctFieldOfView(*in.cbct, in.cbctPaddingValue);
 
-    // The same mappings RegisterCase applied: R alone, then R(x + u(x)) with u on the CBCT grid.
+    // The same mappings RegisterCase applied: R alone, then R(x + u(x)), u interpolated from the
+    // REG's grid (which spans the CBCT's). R being affine, R(x + u(x)) - x interpolated from
+    // the REG grid's nodes is the same mapping as u interpolated first, composed per CBCT voxel,
+    // without two CBCT-sized fields (7 of 20 s on a 512x512x134 CBCT).
     const RigidTransform rigid = in.registration->RegisteredToSource();
     v.field = in.registration->EngineField();
     v.rigidCt = ToDisplay(ResampleRigid(*in.ct, grid, rigid));
-    {
-      const DisplacementField composite = ComposeRigidAfterField(rigid, ResampleField(v.field, grid));
-      const float outside = *std::min_element(in.ct->voxels.begin(), in.ct->voxels.end());
-      v.deformedCt = ToDisplay(ResampleThroughField(*in.ct, composite, outside));
-    }
+    const float outside = *std::min_element(in.ct->voxels.begin(), in.ct->voxels.end());
+    v.deformedCt = ToDisplay(ResampleThroughField(*in.ct, ComposeRigidAfterField(rigid, v.field), grid, outside));
     v.jacobian = JacobianDeterminantMap(v.field);
     FieldStatistics(v);
     v.ctStructures = Rasterize(in.ctStructures, in.ct->geometry);

@@ -109,6 +109,15 @@ namespace disc
     }
   }
 
+  int SliceAtSamePosition(const Geometry& from, Plane plane, int index, const Geometry& to)
+  {
+    Vec3 centre{{(from.size[0] - 1) / 2.0, (from.size[1] - 1) / 2.0, (from.size[2] - 1) / 2.0}};
+    const int axis = plane == Plane::Axial ? 2 : plane == Plane::Coronal ? 1 : 0;
+    centre[axis] = index;
+    const Vec3 at = to.PointToIndex(from.IndexToPoint(centre));
+    return std::clamp(static_cast<int>(std::lround(at[axis])), 0, SliceCount(to, plane) - 1);
+  }
+
   template <typename T>
   Slice<T> ExtractSlice(const Volume<T>& volume, Plane plane, int index)
   {

@@ -57,6 +57,11 @@ namespace disc
   // The index (i, j, k) of pixel (x, y) of slice `index` of the plane.
   std::array<int, 3> VoxelOf(const Geometry& grid, Plane plane, int index, int x, int y);
 
+  // The slice of `to` at the patient position (LPS) of slice `index` of `from`, both on the same
+  // plane: the centre of that slice, along `to`'s normal axis, rounded and kept inside `to`'s
+  // slices. How the CT's slice follows the CBCT's on the review page.
+  int SliceAtSamePosition(const Geometry& from, Plane plane, int index, const Geometry& to);
+
   // Slice `index` of the plane; throws Exception(BadRequest) when it is outside the volume.
   template <typename T>
   Slice<T> ExtractSlice(const Volume<T>& volume, Plane plane, int index);

@@ -86,17 +86,21 @@ namespace disc
 
   Image ResampleThroughField(const Image& ct, const DisplacementField& mapping, float outside)
   {
+    return ResampleThroughField(ct, mapping, mapping.geometry, outside);
+  }
+
+  Image ResampleThroughField(const Image& ct, const DisplacementField& mapping, const Geometry& grid, float outside)
+  {
     // Single-precision transform: the field is the size of three images, not six.
     using FieldTransform = itk::DisplacementFieldTransform<float, 3>;
     using FieldResampler = itk::ResampleImageFilter<ItkImage, ItkImage, double, float>;
     auto transform = FieldTransform::New();
-    transform->SetDisplacementField(ToItkLps(mapping));
+    transform->SetDisplacementField(ToItkLps(mapping));  // interpolated linearly between its nodes
+    auto reference = ItkImage::New();
+    SetGeometry(*reference, grid);  // geometry only, never allocated
     auto resampler = FieldResampler::New();
     resampler->SetInput(ToItk(ct));
-    resampler->SetSize(transform->GetDisplacementField()->GetLargestPossibleRegion().GetSize());
-    resampler->SetOutputOrigin(transform->GetDisplacementField()->GetOrigin());
-    resampler->SetOutputSpacing(transform->GetDisplacementField()->GetSpacing());
-    resampler->SetOutputDirection(transform->GetDisplacementField()->GetDirection());
+    resampler->SetOutputParametersFromImage(reference);
     resampler->SetInterpolator(itk::LinearInterpolateImageFunction<ItkImage, double>::New());
     resampler->SetTransform(transform);
     resampler->SetDefaultPixelValue(outside);

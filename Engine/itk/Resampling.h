@@ -18,6 +18,11 @@ namespace disc
   // field, e.g. from ComposeRigidAfterField); `outside` where that point is beyond the CT.
   Image ResampleThroughField(const Image& ct, const DisplacementField& mapping, float outside);
 
+  // The same on `grid`, with the mapping on a grid of its own spanning it (a REG's coarse grid),
+  // interpolated linearly: what the full-grid form gives with the mapping first resampled onto
+  // `grid`, without that grid-sized field. Voxels of `grid` beyond the mapping's grid are not moved.
+  Image ResampleThroughField(const Image& ct, const DisplacementField& mapping, const Geometry& grid, float outside);
+
   // The composite mapping v(x) = R(x + u(x)) - x: deformable field u on the CBCT grid (into the
   // rigidly resampled CT), then the rigid CBCT -> CT transform R. Same grid as u.
   DisplacementField ComposeRigidAfterField(const RigidTransform& rigid, const DisplacementField& u);

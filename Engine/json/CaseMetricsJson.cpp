@@ -2,6 +2,8 @@
 
 #include "JsonValues.h"
 
+#include <algorithm>
+
 namespace disc
 {
   namespace
@@ -44,20 +46,44 @@ namespace disc
     }
   }
 
-  Json::Value ConvergenceJson(const std::vector<IterationRecord>& log)
+  Json::Value ConvergenceJson(const std::vector<IterationRecord>& log, size_t perLevel)
   {
     Json::Value c(Json::objectValue);
     for (const char* key : {"Level", "Iteration", "L", "MeanA", "MeanB"})
     {
       c[key] = Json::Value(Json::arrayValue);
     }
-    for (const IterationRecord& r : log)
-    {
+    auto append = [&](const IterationRecord& r) {
       c["Level"].append(r.level);
       c["Iteration"].append(r.iteration);
       c["L"].append(FiniteOrNull(r.l));
       c["MeanA"].append(FiniteOrNull(r.meanA));
       c["MeanB"].append(FiniteOrNull(r.meanB));
+    };
+    const size_t kept = std::max<size_t>(perLevel, 2);
+    for (size_t first = 0; first < log.size();)
+    {
+      size_t end = first;
+      while (end < log.size() && log[end].level == log[first].level)
+      {
+        end++;
+      }
+      const size_t n = end - first;
+      if (n <= kept)
+      {
+        for (size_t i = first; i < end; i++)
+        {
+          append(log[i]);
+        }
+      }
+      else
+      {
+        for (size_t i = 0; i < kept; i++)  // distinct, rising indices from 0 to n - 1
+        {
+          append(log[first + (i * (n - 1) + (kept - 1) / 2) / (kept - 1)]);
+        }
+      }
+      first = end;
     }
     return c;
   }
@@ -82,6 +108,18 @@ namespace disc
       structures.append(m);
     }
     return metrics;
+  }
+
+  Json::Value SimilarityJson(const CaseSimilarity& similarity)
+  {
+    Json::Value out(Json::objectValue);
+    for (const auto& [key, scores] : {std::pair<const char*, SimilarityScores>{"Rigid", similarity.rigid},
+                                      {"Deformed", similarity.deformed}})
+    {
+      out[key]["NMI"] = FiniteOrNull(scores.nmi);
+      out[key]["EdgeRMSE"] = FiniteOrNull(scores.edgeRmse);
+    }
+    return out;
   }
 
   Json::Value StageSecondsJson(const StageSeconds& seconds)

@@ -212,13 +212,10 @@ function gridOf(view) {
   return view.startsWith("ct") ? review.info.CTGrid : review.info.CBCTGrid;
 }
 
-// The CBCT slice index drives the CT's: the same fraction of the way through its slices.
+// The CBCT slice index drives the CT's: the CT slice at the same patient position (the plugin's table).
 function indexOn(view) {
-  const plane = control("plane").value;
-  const cbct = review.info.CBCTGrid[plane].Slices;
-  const own = gridOf(view)[plane].Slices;
   const index = Number(control("slice").value);
-  return own === cbct ? index : Math.round(index * (own - 1) / Math.max(1, cbct - 1));
+  return gridOf(view) === review.info.CTGrid ? review.info.CTSliceOfCBCTSlice[control("plane").value][index] : index;
 }
 
 function sliceUrl(view) {
@@ -296,6 +293,12 @@ function fixed(value, digits) {
   return typeof value === "number" ? value.toFixed(digits) : "-";
 }
 
+// "before -> after" of a similarity score (Metrics.Similarity: the CT after the rigid stage and the
+// deformed CT, each against the CBCT); "-" for registrations made before it was measured.
+function beforeAfter(similarity, key, digits) {
+  return similarity ? fixed(similarity.Rigid[key], digits) + " \u2192 " + fixed(similarity.Deformed[key], digits) : "-";
+}
+
 function renderMetrics() {
   const record = review.info.Record;
   const m = record.Metrics || {};
@@ -306,6 +309,9 @@ function renderMetrics() {
     metricRow("Rigid rotation (degrees)", fixed(rigid.RotationDegrees, 2)),
     metricRow("\u0394HU (global shift of the CBCT)", fixed(deformable.DeltaHU, 1)),
     metricRow("Iterations per level", (deformable.IterationsPerLevel || []).join(", ")),
+    metricRow("NMI with the CBCT (valid region): rigid \u2192 deformed CT", beforeAfter(m.Similarity, "NMI", 3)),
+    metricRow("Edge RMSE with the CBCT (Canny, valid region): rigid \u2192 deformed CT",
+      beforeAfter(m.Similarity, "EdgeRMSE", 3)),
     metricRow("Largest displacement in the field of view (mm)", fixed(review.info.MaxDisplacementMm, 2)),
     metricRow("min det J (REG grid, field of view)", fixed(review.info.MinJacobian, 3)),
     metricRow("Share with det J \u2264 0", fixed(review.info.ShareFolded * 100, 3) + " %"),
@@ -315,15 +321,17 @@ function renderMetrics() {
     rows.push(metricRow("Volume of " + s.Name + " (cc): CT / CBCT", s.VolumeCc.toFixed(1) + " / " +
       (onCbct.has(s.Name) ? onCbct.get(s.Name).toFixed(1) : "-")));
   }
-  for (const [stage, seconds] of Object.entries(record.Stages || {})) {
-    rows.push(metricRow("Seconds: " + stage, seconds.toFixed(2)));
+  const stages = record.Stages || {};
+  for (const stage of review.info.StageOrder.filter(name => name in stages)) {
+    rows.push(metricRow("Seconds: " + stage, stages[stage].toFixed(2)));
   }
   rows.push(metricRow("Seconds in all", fixed(record.Seconds, 1)), metricRow("Device", record.Device));
   control("metrics").tBodies[0].replaceChildren(...rows);
 }
 
 // Three stacked plots sharing the iteration axis (all levels in order, a line between levels):
-// l(k), mean a and mean b.
+// l(k), mean a and mean b. A long level's log keeps some of its iterations ("Iteration" says
+// which), so points are placed by iteration, each level after the iterations of those before.
 function renderConvergence() {
   const canvas = control("convergence");
   const c = canvas.getContext("2d");
@@ -333,10 +341,18 @@ function renderConvergence() {
     c.fillText("No convergence log was kept for this registration.", 10, 20);
     return;
   }
-  const n = log.L.length;
+  const position = [];
+  let before = 0;
+  log.Level.forEach((level, i) => {
+    if (i > 0 && level !== log.Level[i - 1]) {
+      before += log.Iteration[i - 1];
+    }
+    position.push(before + log.Iteration[i]);
+  });
+  const n = position[position.length - 1];
   const series = [["l(k)", log.L, "#c33"], ["mean a", log.MeanA, "#36c"], ["mean b (HU)", log.MeanB, "#393"]];
   const left = 70, right = canvas.width - 10, band = (canvas.height - 20) / series.length;
-  const x = i => left + (right - left) * (n === 1 ? 0.5 : i / (n - 1));
+  const x = i => left + (right - left) * (n <= 1 ? 0.5 : (position[i] - 1) / (n - 1));
   c.font = "11px sans-serif";
   series.forEach(([name, values, colour], s) => {
     const top = 5 + s * band, bottom = top + band - 15;
@@ -354,7 +370,7 @@ function renderConvergence() {
     c.fillText(hi.toPrecision(3), 4, top + 26);
     c.fillText(lo.toPrecision(3), 4, bottom);
     c.strokeStyle = "#999";
-    for (let i = 1; i < n; i++) {
+    for (let i = 1; i < position.length; i++) {
       if (log.Level[i] !== log.Level[i - 1]) {
         c.beginPath();
         c.moveTo(x(i), top);

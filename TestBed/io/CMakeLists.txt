@@ -1,10 +1,9 @@
-# disc_testbed_io: the test bed's ITK and JSON side: Canny edge maps (the method's edge RMSE), case
+# disc_testbed_io: the test bed's ITK and JSON side (the Canny edge RMSE is Engine/itk's): case
 # folders on disk (MetaImage volumes through Engine/itk, case.json) and scores as JSON and text.
-find_package(ITK REQUIRED COMPONENTS ITKCommon ITKImageFeature)
+find_package(ITK REQUIRED COMPONENTS ITKCommon)
 find_package(jsoncpp REQUIRED)
 
 add_library(disc_testbed_io STATIC
-  CannyEdges.cpp
   CaseFiles.cpp
   ScoresJson.cpp
 )

@@ -8,6 +8,7 @@ add_executable(disc-engine-tests
   RegistrationTests.cpp
   CpuFallbackTests.cpp
   RunContextTests.cpp
+  ImageSimilarityTests.cpp
   SyntheticPair.cpp
 )
 target_include_directories(disc-engine-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

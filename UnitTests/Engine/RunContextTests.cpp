@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <vector>
+
 namespace disc
 {
   TEST(RunContext, AnEmptyContextDoesNothingAndIsNeverCancelled)
@@ -64,5 +67,18 @@ namespace disc
     EXPECT_DOUBLE_EQ(2.0, seconds.Of(Stage::Rigid));
     EXPECT_DOUBLE_EQ(0.0, seconds.Of(Stage::Upload));
     EXPECT_STREQ("deformable", ToString(Stage::Deformable));
+  }
+
+  // The review station lists a record's stage seconds (a JSON object, sorted by key) in this order.
+  TEST(Stage, AllStagesAreListedInTheOrderTheyRun)
+  {
+    std::vector<std::string> names;
+    for (Stage stage : AllStages())
+    {
+      names.push_back(ToString(stage));
+    }
+    EXPECT_EQ((std::vector<std::string>{"download", "decode", "rigid", "resample", "deformable", "propagation",
+                                        "encode", "upload"}),
+              names);
   }
 }

@@ -208,6 +208,47 @@ def check_structures(api, browser, content, info):
         api.check(none["count"] == 0, "no Sphere colour on CBCT slice %d, beyond its contours" % outside[0])
 
 
+def check_ct_follows_by_position(api, browser, content, info):
+    """The CT's slice is the one at the CBCT slice's patient position (not the same fraction)."""
+    cbct, ct = cbct_geometry(api, content["CBCT"]), cbct_geometry(api, content["CT"])
+    if not api.check(cbct is not None and ct is not None, "CT and CBCT are axial (slice positions can be compared)"):
+        return
+    cbct_z, ct_z = cbct[0], ct[0]
+    table = info["CTSliceOfCBCTSlice"]["axial"]
+    nearest = [min(range(len(ct_z)), key=lambda n: abs(ct_z[n] - z)) for z in cbct_z]
+    api.check(table == nearest, "each CBCT slice's CT slice is the CT slice nearest its z (CBCT z %.1f..%.1f, "
+              "CT z %.1f..%.1f; CBCT slice 0 -> CT slice %d)" % (cbct_z[0], cbct_z[-1], ct_z[0], ct_z[-1], table[0]))
+    browser.evaluate("window.__disc.set('panel', 'structures'); window.__disc.set('plane', 'axial'); "
+                     "window.__disc.set('slice', 1, 'input')")
+    wait_images(browser)
+    src = [s for s in browser.evaluate("window.__disc.sources()") if "view=ct-structures" in s][0]
+    api.check("index=%d&" % table[1] in src, "the page shows CT slice %d with CBCT slice 1 (%s)"
+              % (table[1], src.split("?")[1]))
+
+
+def check_metrics_table(api, browser, content):
+    """NMI and edge RMSE before / after in the table; stages in the order they ran; a small log."""
+    rows = browser.evaluate("[...document.querySelectorAll('#metrics tbody tr')].map(r => "
+                            "[r.querySelector('th').textContent, r.querySelector('td').textContent])")
+    shown = dict(rows)
+    similarity = content["Metrics"].get("Similarity", {})
+    for key, label in (("NMI", "NMI with the CBCT"), ("EdgeRMSE", "Edge RMSE with the CBCT")):
+        values = [similarity.get(stage, {}).get(key) for stage in ("Rigid", "Deformed")]
+        row = [text for name, text in rows if name.startswith(label)]
+        api.check(all(isinstance(v, float) and 0 <= v <= 1 for v in values) and row
+                  and row[0] == "%.3f \u2192 %.3f" % tuple(values),
+                  "%s before -> after: job %s, table %s" % (key, values, row))
+    engine_order = ["download", "decode", "rigid", "resample", "deformable", "propagation", "encode", "upload"]
+    stages = [name[len("Seconds: "):] for name, _ in rows if name.startswith("Seconds: ") and name != "Seconds in all"]
+    api.check(stages == [s for s in engine_order if s in content["Stages"]] and len(stages) >= 6,
+              "the stages are listed in the order they ran: %s" % stages)
+    log = content["Metrics"]["Convergence"]
+    per_level = {level: log["Level"].count(level) for level in set(log["Level"])}
+    api.check(len(per_level) == len(content["Metrics"]["Deformable"]["IterationsPerLevel"])
+              and max(per_level.values()) <= 50 and "Seconds: deformable" in shown,
+              "the convergence log has every level, at most 50 points each (%s)" % per_level)
+
+
 def check_scrolling(api, browser):
     browser.evaluate("window.__disc.set('panel', 'correction'); window.__disc.set('slice', 2, 'input')")
     wait_images(browser)
@@ -305,6 +346,8 @@ def test_review_station(api, content):
         check_views(api, browser, shots)
         check_checkerboard(api, browser)
         check_structures(api, browser, content, info)
+        check_ct_follows_by_position(api, browser, content, info)
+        check_metrics_table(api, browser, content)
         check_scrolling(api, browser)
         check_text_and_headers(api, browser)
         check_decision(api, browser, content, shots)

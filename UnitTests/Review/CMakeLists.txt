@@ -4,7 +4,8 @@ if(NOT TARGET disc_review)
   return()
 endif()
 
-add_executable(disc-review-tests SliceRenderingTests.cpp ReviewVolumesTests.cpp ReviewDecisionTests.cpp)
+add_executable(disc-review-tests SliceRenderingTests.cpp ReviewVolumesTests.cpp ReviewDecisionTests.cpp
+  ReviewCacheTests.cpp)
 target_link_libraries(disc-review-tests PRIVATE disc_review disc_test_support GTest::gtest_main)
 gtest_discover_tests(disc-review-tests DISCOVERY_TIMEOUT 60)
 

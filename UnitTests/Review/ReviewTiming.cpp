@@ -2,7 +2,9 @@
 // (512 x 512 x 134, 0.9 x 0.9 x 2 mm; a CT of the same size; a smooth field on the REG's 4 mm
 // grid; two structures): building the review volumes once, then each view's slice rendered and
 // PNG-encoded (zlib, TestBed's PngWriter, standing in for Orthanc's encoder), per plane. Prints
-// milliseconds; a measurement for the README, not a test.
+// milliseconds; a measurement for the README, not a test. Also the time of the job's similarity
+// metrics (NMI, Canny edge RMSE) on the same case.
+#include "CaseSimilarity.h"
 #include "PngWriter.h"
 #include "RegGrid.h"
 #include "ReviewViews.h"
@@ -91,6 +93,20 @@ int main()
   Clock::time_point start = Clock::now();
   const ReviewVolumes volumes = BuildReviewVolumes(in);
   std::printf("review volumes of a 512x512x134 CBCT: %.0f ms, %.0f MB held\n", MsSince(start), volumes.Bytes() / 1e6);
+
+  // What the job adds for the table's NMI and edge RMSE (the CT as both the rigid and the
+  // deformed CT, the body's box as the valid region).
+  CaseResult result;
+  result.deformedCt = ct;
+  result.valid = Mask(grid, 0);
+  for (size_t n = 0; n < ct.voxels.size(); n++)
+  {
+    result.valid.voxels[n] = ct.voxels[n] > -1000;
+  }
+  start = Clock::now();
+  const CaseSimilarity similarity = MeasureCaseSimilarity(ct, cbct, result);
+  std::printf("the job's similarity metrics on it: %.0f ms (NMI %.3f, edge RMSE %.3f)\n", MsSince(start),
+              similarity.deformed.nmi, similarity.deformed.edgeRmse);
 
   std::printf("%-18s %-9s %8s %8s   (ms per slice: render + PNG, 10 slices)\n", "view", "plane", "median", "max");
   for (const std::string& view : ViewNames())

@@ -3,11 +3,14 @@
 // the Jacobian determinant, the structures as masks; and the views drawn from them.
 #include "Exception.h"
 #include "JacobianDeterminant.h"
+#include "RegGrid.h"
+#include "Resampling.h"
 #include "ReviewViews.h"
 #include "ReviewVolumes.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace disc
@@ -125,6 +128,41 @@ namespace disc
     EXPECT_EQ(on.At(2, 2), 0);
     const Slice<uint8_t> off = v.ctStructures[0].SliceOf(g, Plane::Axial, 2);
     EXPECT_EQ(std::count(off.values.begin(), off.values.end(), 1), 0);
+  }
+
+  // The deformed CT is resampled through the composite mapping interpolated from the REG's grid:
+  // the same image as the REG's field first brought onto the CBCT grid, then composed with R.
+  TEST(BuildReviewVolumes, TheDeformedCtFromTheRegGridIsTheOneFromTheFieldOnTheCbctGrid)
+  {
+    const Geometry g = Grid();
+    const Image ct = Ramp(g);
+    DeformableRegistrationContents reg = UniformReg(CoarseVectorGrid(g, 5.0), {{0, 0, 0}});
+    reg.preDeformation[0][3] = 1.5;  // with a rigid part
+    reg.preDeformation[2][3] = -2;
+    for (size_t n = 0; n < reg.grid.VoxelCount(); n++)
+    {
+      const double x = static_cast<double>(n % reg.grid.size[0]) / reg.grid.size[0];
+      const double y = static_cast<double>(n / reg.grid.size[0] % reg.grid.size[1]) / reg.grid.size[1];
+      reg.vectors[3 * n] = static_cast<float>(3 * std::sin(5 * x));
+      reg.vectors[3 * n + 1] = static_cast<float>(2 * std::cos(3 * y));
+      reg.vectors[3 * n + 2] = static_cast<float>(x - y);
+    }
+    ReviewInputs in;
+    in.ct = &ct;
+    in.cbct = &ct;
+    in.correctedCbct = &ct;
+    in.registration = &reg;
+    const ReviewVolumes v = BuildReviewVolumes(in);
+    const float outside = *std::min_element(ct.voxels.begin(), ct.voxels.end());
+    const Image expected = ResampleThroughField(
+      ct, ComposeRigidAfterField(reg.RegisteredToSource(), ResampleField(reg.EngineField(), g)), outside);
+    size_t moved = 0;
+    for (size_t n = 0; n < expected.voxels.size(); n++)
+    {
+      EXPECT_NEAR(v.deformedCt.voxels[n], expected.voxels[n], 0.51) << n;  // int16 rounding
+      moved += std::abs(expected.voxels[n] - ct.voxels[n]) > 1;
+    }
+    EXPECT_GT(moved, expected.voxels.size() / 2);
   }
 
   TEST(BuildReviewVolumes, RefusesACorrectedCbctOnAnotherGrid)

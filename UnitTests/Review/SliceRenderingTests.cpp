@@ -91,6 +91,31 @@ namespace disc
     EXPECT_EQ(SliceCount(g, Plane::Coronal), 4);
   }
 
+  // The CT's slice follows the CBCT's by patient position, not by the fraction of the way through.
+  TEST(SliceAtSamePosition, FindsTheSliceAtTheSamePointInPatientSpace)
+  {
+    Geometry cbct = Grid(8, 6, 10);  // axial slices at z = -20, -17, ..., 7 (3 mm)
+    cbct.origin = {{0, 0, -20}};
+    Geometry ct = Grid(8, 12, 40);  // z = -50, -47, ..., 67
+    ct.origin = {{0, 0, -50}};
+    EXPECT_EQ(10, SliceAtSamePosition(cbct, Plane::Axial, 0, ct));  // z = -20
+    EXPECT_EQ(14, SliceAtSamePosition(cbct, Plane::Axial, 4, ct));  // z = -8
+    EXPECT_EQ(19, SliceAtSamePosition(cbct, Plane::Axial, 9, ct));  // z = 7
+    // Coronal: rows 2 mm apart, the CT's start 5 rows (10 mm) further forward.
+    ct.origin[1] = -10;
+    EXPECT_EQ(8, SliceAtSamePosition(cbct, Plane::Coronal, 3, ct));
+    // Slices stored feet first (k runs towards -z): the same point, counted from the other end.
+    Geometry reversed = ct;
+    reversed.direction[2][2] = -1;
+    reversed.origin[2] = 67;
+    EXPECT_EQ(29, SliceAtSamePosition(cbct, Plane::Axial, 0, reversed));  // z = -20 = 67 - 29 * 3
+    // A point beyond the CT keeps its nearest slice.
+    Geometry shortCt = Grid(8, 6, 4);
+    shortCt.origin = {{0, 0, -5}};
+    EXPECT_EQ(0, SliceAtSamePosition(cbct, Plane::Axial, 0, shortCt));
+    EXPECT_EQ(3, SliceAtSamePosition(cbct, Plane::Axial, 9, shortCt));
+  }
+
   TEST(ExtractSlice, RefusesASliceOutsideTheVolume)
   {
     const Volume<float> v = Indexed(Grid(3, 4, 5));

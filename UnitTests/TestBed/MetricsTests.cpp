@@ -148,23 +148,21 @@ TEST(OverlapMetrics, DistanceTransformMatchesBruteForce)
       }
 }
 
+// NMI is the engine's (UnitTests/Engine/ImageSimilarityTests.cpp); on random images here.
 TEST(ImageMetrics, MaeAndNmiOfKnownPairs)
 {
   Geometry g = Grid(32, 32, 8);
-  Image a(g), shifted(g), mapped(g), noise(g);
+  Image a(g), shifted(g), noise(g);
   Random random(3);
   for (size_t v = 0; v < a.voxels.size(); v++)
   {
     a.voxels[v] = static_cast<float>(random.Uniform(-900, 900));
     shifted.voxels[v] = a.voxels[v] + 10;
-    mapped.voxels[v] = -a.voxels[v];  // a one-to-one intensity mapping
     noise.voxels[v] = static_cast<float>(random.Uniform(-900, 900));
   }
   Mask all(g, 1);
   EXPECT_EQ(MeanAbsoluteError(a, a, all), 0);
   EXPECT_NEAR(MeanAbsoluteError(a, shifted, all), 10, 1e-4);
-  EXPECT_NEAR(NormalisedMutualInformation(a, a, all), 1.0, 1e-12);
-  EXPECT_NEAR(NormalisedMutualInformation(a, mapped, all), 1.0, 0.02);
   EXPECT_LT(NormalisedMutualInformation(a, noise, all), 0.3);  // finite-sample bias of 4096 bins
   EXPECT_TRUE(std::isnan(MeanAbsoluteError(a, a, Mask(g, 0))));
 }

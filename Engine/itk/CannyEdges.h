@@ -1,6 +1,7 @@
 #pragma once
 // Edge maps by ITK's CannyEdgeDetectionImageFilter with fixed parameters, and the RMSE between
-// two edge maps: the method's third image metric.
+// two images' edge maps (ImageSimilarity.h): the method's third image metric, in the job's
+// metrics and the test bed's scores.
 #include "Volume.h"
 
 namespace disc

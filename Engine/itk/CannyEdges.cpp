@@ -1,6 +1,7 @@
 #include "CannyEdges.h"
 
 #include "Exception.h"
+#include "ImageSimilarity.h"
 
 #include <itkCannyEdgeDetectionImageFilter.h>
 #include <itkImage.h>
@@ -74,17 +75,6 @@ namespace disc
     {
       throw Exception(ErrorKind::BadInput, "edge RMSE: the images and the region are not on the same grid");
     }
-    Mask ea = CannyEdges(a, settings), eb = CannyEdges(b, settings);
-    double sum = 0;
-    size_t count = 0;
-    for (size_t v = 0; v < region.voxels.size(); v++)
-    {
-      if (region.voxels[v])
-      {
-        sum += ea.voxels[v] != eb.voxels[v];
-        count++;
-      }
-    }
-    return count ? std::sqrt(sum / count) : NAN;
+    return EdgeMapRmse(CannyEdges(a, settings), CannyEdges(b, settings), region);
   }
 }
