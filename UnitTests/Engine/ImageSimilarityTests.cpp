@@ -65,8 +65,8 @@ namespace disc
 
   TEST(NormalisedMutualInformation, CountsOnlyTheRegionAndIsUndefinedWithoutInformation)
   {
-    const Image a = Values({-500, -500, 500, 500, 900});
-    const Image b = Values({-500, -500, 500, 500, -900});  // the last voxel disagrees, outside the region
+    const Image a = Values({-500, -500, 500, 500, 500});
+    const Image b = Values({-500, -500, 500, 500, -500});  // the last voxel breaks the mapping, outside the region
     EXPECT_DOUBLE_EQ(1.0, NormalisedMutualInformation(a, b, Bits({1, 1, 1, 1, 0})));
     EXPECT_LT(NormalisedMutualInformation(a, b, Bits({1, 1, 1, 1, 1})), 1.0);
     EXPECT_TRUE(std::isnan(NormalisedMutualInformation(a, b, Bits({0, 0, 0, 0, 0}))));

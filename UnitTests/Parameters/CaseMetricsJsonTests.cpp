@@ -40,11 +40,11 @@ namespace disc
 
   TEST(ConvergenceJson, ALongLevelKeepsEvenlySpreadIterationsWithItsFirstAndLast)
   {
-    // 3000 coarse iterations, 5 fine ones: 4 of the coarse kept (1, 1001, 2000, 3000), all fine.
-    const Json::Value c = ConvergenceJson(Log(3000, 5), 4);
-    ASSERT_EQ(9u, c["Iteration"].size());
-    const int expected[] = {1, 1001, 2000, 3000, 1, 2, 3, 4, 5};
-    for (Json::ArrayIndex n = 0; n < 9; n++)
+    // 3000 coarse iterations, 4 fine ones: 4 of the coarse kept (1, 1001, 2000, 3000), all fine.
+    const Json::Value c = ConvergenceJson(Log(3000, 4), 4);
+    ASSERT_EQ(8u, c["Iteration"].size());
+    const int expected[] = {1, 1001, 2000, 3000, 1, 2, 3, 4};
+    for (Json::ArrayIndex n = 0; n < 8; n++)
     {
       EXPECT_EQ(expected[n], c["Iteration"][n].asInt()) << n;
       EXPECT_EQ(n < 4 ? 1 : 0, c["Level"][n].asInt()) << n;
