@@ -308,7 +308,7 @@ function renderMetrics() {
     metricRow("Rigid translation (mm)", (rigid.TranslationMm || []).map(t => t.toFixed(2)).join(", ")),
     metricRow("Rigid rotation (degrees)", fixed(rigid.RotationDegrees, 2)),
     metricRow("\u0394HU (global shift of the CBCT)", fixed(deformable.DeltaHU, 1)),
-    metricRow("Iterations per level", (deformable.IterationsPerLevel || []).join(", ")),
+    metricRow("Iterations per level, full resolution first", (deformable.IterationsPerLevel || []).join(", ")),
     metricRow("NMI with the CBCT (valid region): rigid \u2192 deformed CT", beforeAfter(m.Similarity, "NMI", 3)),
     metricRow("Edge RMSE with the CBCT (Canny, valid region): rigid \u2192 deformed CT",
       beforeAfter(m.Similarity, "EdgeRMSE", 3)),
