@@ -1,6 +1,7 @@
 #include "DiscPlugin.h"
 
 #include "RegistrationJob.h"
+#include "ReviewApi.h"
 #include "SeriesClassifier.h"
 #include "StartupRecovery.h"
 
@@ -316,6 +317,7 @@ namespace disc
     // a job takes that lock (JobSubmitted is signalled on the submitting thread), so joining the
     // trigger or the recovery here, while one submits a job, would never return.
     stopper_ = std::thread([this] {
+      StopReviewWarmUp();
       background_.Stop();
       trigger_.Stop();
     });

@@ -11,7 +11,8 @@ C-STORE (storescu) so that the automatic path runs; then checks jobs, outputs (d
 against the truth), the REST API's answers and errors, cancellation, and that an unusable series
 fails with nothing written; outputs_checks.py checks what the outputs are worth downstream;
 fault_checks.py (its own Orthanc, 4 ports above, its peer 5 above) cancels and kills jobs in every
-stage and restarts; soak_checks.py (8 ports above) sends 20 CBCTs of 10 patients over two restarts.
+stage and restarts; soak_checks.py (8 ports above) sends 20 CBCTs of 10 patients over two restarts;
+auth_checks.py (10 ports above, with authentication) checks that a review decision names its HTTP user.
 Python standard library only; outputs_checks.py runs reg_reader.py with Debian's python3 (pydicom).
 """
 
@@ -28,6 +29,7 @@ import time
 import urllib.error
 import urllib.request
 
+import auth_checks
 import fault_checks
 import inputs_checks
 import outputs_checks
@@ -434,6 +436,7 @@ def main():
     fault_checks.run(api, BUILD, work, plugin, case)
     soak_checks.run(api, BUILD, work, plugin)
     inputs_checks.run(api, case, work, plugin, HTTP_PORT + 6, DICOM_PORT + 6)
+    auth_checks.run(api, case, work, plugin, HTTP_PORT + 10, DICOM_PORT + 10)
 
     with open(log) as f:
         crashes = [l for l in f if re.search(r"Segmentation|terminate called|Aborted", l)]
