@@ -40,22 +40,44 @@ namespace disc
     wake_.notify_one();
   }
 
+  void BackgroundTasks::SetPeriodic(std::chrono::milliseconds period, std::function<void()> task)
+  {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      period_ = period;
+      periodic_ = std::move(task);
+    }
+    wake_.notify_one();
+  }
+
   void BackgroundTasks::Run()
   {
+    auto due = std::chrono::steady_clock::now();
     for (;;)
     {
       std::function<void()> task;
       {
         std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [this] { return stopping_ || !tasks_.empty(); });
+        wake_.wait_until(lock, due, [this] { return stopping_ || !tasks_.empty(); });
         if (stopping_)
         {
           return;
         }
-        task = std::move(tasks_.front());
-        tasks_.pop_front();
+        if (!tasks_.empty())
+        {
+          task = std::move(tasks_.front());
+          tasks_.pop_front();
+        }
+        else
+        {
+          due = std::chrono::steady_clock::now() + period_;
+          task = periodic_;
+        }
       }
-      task();  // tasks catch their own errors
+      if (task)
+      {
+        task();  // tasks catch their own errors
+      }
     }
   }
 }

@@ -23,6 +23,8 @@ add_library(disc_plugin_core STATIC
   RegistrationRequest.cpp
   RegistrationKey.cpp
   ResultRegistry.cpp
+  ResultStore.cpp
+  ClaimRules.cpp
   StartupRecovery.cpp
   OutputMark.cpp
   AutomationEvents.cpp

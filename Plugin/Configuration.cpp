@@ -140,6 +140,11 @@ namespace disc
     return pattern;
   }
 
+  std::string DefaultNodeId(const std::string& hostName, int httpPort)
+  {
+    return (hostName.empty() ? std::string("orthanc") : hostName.substr(0, 50)) + ":" + std::to_string(httpPort);
+  }
+
   Configuration DefaultConfiguration()
   {
     Configuration config;
@@ -215,6 +220,15 @@ namespace disc
                       reader.Key("RegGridSpacing") + " must be 0 (the CBCT grid) or a spacing in mm up to 50");
     }
     reader.String(config.forwardTo, "ForwardTo");
+
+    reader.String(config.nodeId, "NodeId");
+    if (config.nodeId.size() > 64 ||
+        !std::regex_match(config.nodeId, std::regex("[A-Za-z0-9._:-]*")))
+    {
+      throw Exception(ErrorKind::BadParameter, reader.Key("NodeId") +
+                      " must have at most 64 letters, digits or . _ : - (empty: host name and HTTP port)");
+    }
+    reader.Int(config.leaseSeconds, "LeaseSeconds", 3, 3600);
 
     if (const Json::Value* parameters = reader.Find("Parameters"))
     {

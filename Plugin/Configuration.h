@@ -55,7 +55,16 @@ namespace disc
     double regGridSpacingMm = kDefaultVectorGridSpacingMm;  // REG vector grid spacing; 0: the CBCT grid
     std::string forwardTo;  // Orthanc modality or DICOMweb server receiving the outputs; empty: none
     RegistrationParams parameters;  // defaults of every job; Device is the top-level "Device"
+    // Several Orthanc servers on one index (ClaimRules.h): this server's name in the claims,
+    // unique among the servers and stable across restarts (empty: DefaultNodeId), and how long
+    // a claim holds without renewal before another node takes the registration over.
+    std::string nodeId;
+    int leaseSeconds = 60;
   };
+
+  // "<host name>:<HttpPort>": unique among servers on different hosts or ports (Orthanc's
+  // "Name" is a label, "MyOrthanc" on every server left at the default).
+  std::string DefaultNodeId(const std::string& hostName, int httpPort);
 
   // The default rules recognise Varian OBI and Elekta XVI exports.
   Configuration DefaultConfiguration();

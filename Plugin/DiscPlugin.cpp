@@ -4,7 +4,10 @@
 #include "SeriesClassifier.h"
 #include "StartupRecovery.h"
 
+#include <algorithm>
 #include <chrono>
+#include <ctime>
+#include <set>
 
 namespace disc
 {
@@ -13,6 +16,9 @@ namespace disc
     // Orthanc global property holding the registry's index (plugins use identifiers >= 1024).
     const int32_t kRegistryProperty = 5466;
     const std::chrono::seconds kRecoveryWait(60);
+    const std::chrono::milliseconds kClaimsPeriod(1000);
+    const int kChangesPage = 1000;
+    const int kChangesPagesPerTick = 100;  // bounded work per tick; the next tick goes on
 
     std::unique_ptr<DiscPlugin> plugin_;
 
@@ -56,6 +62,7 @@ namespace disc
              })
   {
     RegistrationJob::SetConcurrency(config_.concurrentJobs);
+    registry_.Configure(ClaimSettings{config_.nodeId, config_.leaseSeconds});
   }
 
   DiscPlugin::~DiscPlugin()
@@ -106,11 +113,18 @@ namespace disc
     claim.automatic = automatic;
     claim.force = force;
     ResultRegistry::Claim claimed = registry_.ClaimRegistration(claim);
-    if (!claimed.isNew && claimed.entry.IsLive() && !IsActiveJob(claimed.entry.jobId))
+    if (!claimed.isNew && claimed.entry.IsLive() && claimed.entry.node == config_.nodeId &&
+        !IsActiveJob(claimed.entry.jobId))
     {
       // Its job is gone without telling the registry (cancelled before it started): a new claim.
       registry_.Cancel(claimed.entry.id);
       claimed = registry_.ClaimRegistration(claim);
+    }
+    if (claimed.takenOver)
+    {
+      LogWarning("registration " + claimed.entry.id + ": the lease of its node ran out, taken over");
+      RemoveJournaledOutputs(claimed.entry, store_);
+      registry_.Requeue(claimed.entry.id);
     }
     if (claimed.isNew)
     {
@@ -213,16 +227,135 @@ namespace disc
     }
   }
 
+  bool DiscPlugin::FollowChanges(std::vector<std::string>* newSeries)
+  {
+    int64_t last = registry_.LastChange();
+    std::set<std::string> updated;
+    bool reaches = true;
+    for (int page = 0; page < kChangesPagesPerTick; page++)
+    {
+      const Json::Value changes =
+        RestGetJson("/changes?since=" + std::to_string(last) + "&limit=" + std::to_string(kChangesPage));
+      const Json::Value& list = changes["Changes"];
+      if (page == 0 && last > 0 && (changes["Last"].asInt64() < last ||
+                                    (!list.empty() && list[0]["Seq"].asInt64() > last + 1)))
+      {
+        reaches = false;  // the log was cleared (or shortened) since: it cannot say what happened
+      }
+      for (const Json::Value& change : list)
+      {
+        last = std::max(last, change["Seq"].asInt64());
+        if (change["ResourceType"].asString() != "Series")
+        {
+          continue;
+        }
+        const std::string type = change["ChangeType"].asString();
+        const std::string id = change["ID"].asString();
+        if (type == "UpdatedMetadata")
+        {
+          updated.insert(id);
+        }
+        else if (type == "Deleted")
+        {
+          updated.erase(id);
+          registry_.OnSeriesDeleted(id);
+        }
+        else if (type == "NewSeries" && newSeries != nullptr)
+        {
+          newSeries->push_back(id);
+        }
+      }
+      if (changes["Done"].asBool() || list.empty())
+      {
+        break;
+      }
+    }
+    for (const std::string& id : updated)
+    {
+      registry_.Refresh(id);  // another node's registrations (or ours, or an unrelated metadata)
+    }
+    registry_.SaveChanges();
+    registry_.SetLastChange(last);
+    return reaches;
+  }
+
+  void DiscPlugin::KeepClaims()
+  {
+    try
+    {
+      FollowChanges(nullptr);
+      const int64_t now = static_cast<int64_t>(std::time(nullptr));
+      for (const RegistrationEntry& entry : registry_.OwnLive())
+      {
+        if (!IsActiveJob(entry.jobId))
+        {
+          // Orthanc ended the job without a step or a stop (cancelled while pending): the
+          // registry must know, or a restart would run it again.
+          LogWarning("registration " + entry.id + ": its job " + entry.jobId + " ended before it started; cancelled");
+          registry_.Cancel(entry.id);
+        }
+        else if (entry.leaseUntil - now < config_.leaseSeconds * 2 / 3 && !registry_.Renew(entry.id))
+        {
+          LogWarning("registration " + entry.id + ": the claim is no longer this node's; its job stops");
+        }
+      }
+      for (const RegistrationEntry& expired : registry_.Expired())
+      {
+        if (expired.node != config_.nodeId)
+        {
+          TakeOver(expired);
+        }
+      }
+    }
+    catch (const std::exception& e)
+    {
+      LogError(std::string("keeping the claims failed: ") + e.what());
+    }
+  }
+
+  void DiscPlugin::TakeOver(const RegistrationEntry& expired)
+  {
+    const std::optional<RegistrationEntry> taken = registry_.TakeOver(expired.id);
+    if (!taken)
+    {
+      return;  // renewed by its node, or another node was faster
+    }
+    LogWarning("registration " + taken->id + " of CBCT " + taken->cbct + ": the lease of node " + expired.node +
+               " ran out; this node takes it over");
+    RemoveJournaledOutputs(*taken, store_);
+    registry_.Requeue(taken->id);
+    try
+    {
+      if (const std::optional<RegistrationEntry> requeued = registry_.Find(taken->id))
+      {
+        Resume(*requeued);
+      }
+    }
+    catch (const std::exception& e)
+    {
+      registry_.Fail(taken->id, e.what());
+      LogError("registration " + taken->id + " not resumed: " + e.what());
+    }
+  }
+
   void DiscPlugin::Recover()
   {
     try
     {
       OrthancString stored(OrthancPluginGetGlobalProperty(GetOrthancContext(), kRegistryProperty, ""));
-      if (!stored.ToString().empty() && !registry_.Load(stored.ToString()))
+      const bool loaded = !stored.ToString().empty() && registry_.Load(stored.ToString());
+      if (!stored.ToString().empty() && !loaded)
       {
         LogWarning("the stored index of registrations is unreadable or of an older version; starting an empty one");
       }
-      const RecoveryReport report = RecoverAtStartup(registry_, store_);
+      // Incremental when this node has read the log before and the log reaches back there;
+      // else (first start, log cleared) every series is looked at once.
+      std::vector<std::string> newSeries;
+      const bool incremental = FollowChanges(&newSeries) && loaded && registry_.LastChange() > 0;
+      LogWarning("start-up: node " + config_.nodeId + ", " +
+                 (incremental ? std::to_string(newSeries.size()) + " series new since the last start"
+                              : std::string("looking at every series once")));
+      const RecoveryReport report = RecoverAtStartup(registry_, store_, incremental ? &newSeries : nullptr);
       LogWarning("start-up: " + std::to_string(report.deletedSeries.size()) + " partial output series removed, " +
                  std::to_string(report.completedMarks.size()) + " commits completed, " +
                  std::to_string(report.forgottenRegistrations) + " registrations with deleted outputs forgotten, " +
@@ -263,6 +396,7 @@ namespace disc
     {
       trigger_.Start();
     }
+    background_.SetPeriodic(kClaimsPeriod, [this] { KeepClaims(); });
   }
 
   void DiscPlugin::MarkRecovered()

@@ -4,10 +4,16 @@
 // the automatic trigger, and job submission, exactly once per content key. REST handlers and
 // the change callback reach it via GetPlugin().
 //
-// At start-up (OrthancStarted) a background thread loads the registry, removes the debris of
-// interrupted commits, resubmits the registrations that were queued or running when Orthanc
-// stopped (the durable queue is the registry itself) and hands the CBCTs that were stored but
-// never registered to the automatic trigger; the trigger starts after it.
+// At start-up (OrthancStarted) a background thread loads the registry, reads Orthanc's change
+// log since this node last did, removes the debris of interrupted commits, resubmits this
+// node's registrations that were queued or running when Orthanc stopped (the durable queue is
+// the registry itself) and hands the CBCTs that were stored but never registered to the
+// automatic trigger; the trigger starts after it.
+//
+// Several nodes on one index: then, every second, the same thread follows the change log (the
+// registrations other nodes write, deletions), renews the leases of this node's registrations
+// (and cancels those whose Orthanc job ended without a word: cancelled while still pending),
+// and takes over the registrations whose node's lease ran out. A single node runs the same.
 #include "AutoTrigger.h"
 #include "BackgroundTasks.h"
 #include "Configuration.h"
@@ -73,6 +79,11 @@ namespace disc
     bool IsActiveJob(const std::string& jobId);
     void Recover();
     void Resume(const RegistrationEntry& entry);
+    // Reads the change log since the registry's last change; `newSeries` (when not null)
+    // receives the series created meanwhile. False when the log no longer reaches back there.
+    bool FollowChanges(std::vector<std::string>* newSeries);
+    void KeepClaims();
+    void TakeOver(const RegistrationEntry& expired);
     void SaveRegistryChanges();
     void WaitUntilRecovered();
     void MarkRecovered();

@@ -3,6 +3,8 @@
 #include <json/reader.h>
 #include <json/writer.h>
 
+#include <algorithm>
+#include <cctype>
 #include <memory>
 
 namespace disc
@@ -166,5 +168,46 @@ namespace disc
   bool RestDelete(const std::string& uri)
   {
     return OrthancPluginRestApiDelete(GetOrthancContext(), uri.c_str()) == OrthancPluginErrorCode_Success;
+  }
+
+  RestAnswer RestCall(OrthancPluginHttpMethod method, const std::string& uri, const std::string& body,
+                      const std::string& ifMatch)
+  {
+    MemoryBuffer answer;
+    MemoryBuffer headers;
+    const char* keys[] = {"If-Match"};
+    const char* values[] = {ifMatch.c_str()};
+    RestAnswer result;
+    const OrthancPluginErrorCode code = OrthancPluginCallRestApi(
+      GetOrthancContext(), *answer, *headers, &result.status, method, uri.c_str(), ifMatch.empty() ? 0 : 1, keys,
+      values, body.data(), static_cast<uint32_t>(body.size()), 0);
+    if (code == OrthancPluginErrorCode_Revision)
+    {
+      result.status = 409;
+    }
+    else if (code == OrthancPluginErrorCode_UnknownResource || code == OrthancPluginErrorCode_InexistentItem)
+    {
+      result.status = 404;
+    }
+    else if (code != OrthancPluginErrorCode_Success && result.status < 400)
+    {
+      throw Exception(ErrorKind::Server, "REST call " + uri + " failed: " + Describe(code));
+    }
+    result.body = answer.ToString();
+    const std::string text = headers.ToString();
+    if (!text.empty())
+    {
+      const Json::Value json = ParseJson(text);
+      for (const std::string& name : json.getMemberNames())
+      {
+        std::string lower = name;
+        std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+        if (lower == "etag" && json[name].isString())
+        {
+          result.etag = json[name].asString();
+        }
+      }
+    }
+    return result;
   }
 }

@@ -78,4 +78,15 @@ namespace disc
   Json::Value RestPostJson(const std::string& uri, const std::string& body);
   bool RestPutIfExists(const std::string& uri, const std::string& body);
   bool RestDelete(const std::string& uri);
+
+  // A call with request headers that reports the HTTP status and the ETag of the answer
+  // (OrthancPluginCallRestApi), for compare-and-swap on revisions (If-Match).
+  struct RestAnswer
+  {
+    uint16_t status = 0;
+    std::string body;
+    std::string etag;  // empty when the answer has none
+  };
+  RestAnswer RestCall(OrthancPluginHttpMethod method, const std::string& uri, const std::string& body,
+                      const std::string& ifMatch);
 }

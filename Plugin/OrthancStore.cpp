@@ -170,19 +170,55 @@ namespace disc
     }
   }
 
-  bool OrthancStore::GetSeriesMetadata(std::string& value, const std::string& seriesId, int index)
+  namespace
   {
-    return RestGetIfExists(value, MetadataUri(seriesId, index));
+    // An If-Match that names no revision Orthanc ever gives to a value the plugin writes (the
+    // MD5 of the empty string; the plugin never writes an empty value): a write with it only
+    // creates, and loses to a writer that created the metadata first.
+    const char* const kOnlyIfAbsent = "\"0-d41d8cd98f00b204e9800998ecf8427e\"";
+
+    WriteResult ToWriteResult(uint16_t status, const std::string& uri)
+    {
+      if (status == 200)
+      {
+        return WriteResult::Written;
+      }
+      if (status == 409 || status == 412)
+      {
+        return WriteResult::Conflict;
+      }
+      if (status == 404)
+      {
+        return WriteResult::Gone;
+      }
+      throw Exception(ErrorKind::Server, uri + " answered HTTP " + std::to_string(status));
+    }
   }
 
-  bool OrthancStore::SetSeriesMetadata(const std::string& seriesId, int index, const std::string& value)
+  bool OrthancStore::ReadSeriesMetadata(std::string& value, std::string& revision, const std::string& seriesId, int index)
   {
-    return RestPutIfExists(MetadataUri(seriesId, index), value);
+    const RestAnswer answer = RestCall(OrthancPluginHttpMethod_Get, MetadataUri(seriesId, index), "", "");
+    if (answer.status != 200)
+    {
+      return false;
+    }
+    value = answer.body;
+    revision = answer.etag;
+    return true;
   }
 
-  bool OrthancStore::DeleteSeriesMetadata(const std::string& seriesId, int index)
+  WriteResult OrthancStore::WriteSeriesMetadata(const std::string& seriesId, int index, const std::string& value,
+                                                const std::string& revision)
   {
-    return RestDelete(MetadataUri(seriesId, index));
+    const std::string uri = MetadataUri(seriesId, index);
+    return ToWriteResult(RestCall(OrthancPluginHttpMethod_Put, uri, value, revision.empty() ? kOnlyIfAbsent : revision).status,
+                         uri);
+  }
+
+  WriteResult OrthancStore::DeleteSeriesMetadataAt(const std::string& seriesId, int index, const std::string& revision)
+  {
+    const std::string uri = MetadataUri(seriesId, index);
+    return ToWriteResult(RestCall(OrthancPluginHttpMethod_Delete, uri, "", revision).status, uri);
   }
 
   bool OrthancStore::DeleteSeries(const std::string& seriesId)

@@ -2,7 +2,8 @@
 // IDicomStore over Orthanc's REST API (series and study summaries, the first instance's tags,
 // and the RTSTRUCT's references read by navigating /instances/{id}/content, so that large
 // structure sets are never downloaded just to be classified); IResultStore over the same API
-// (series metadata by numeric index, DELETE /series, POST /tools/lookup, GET /series).
+// (series metadata by numeric index with its ETag and If-Match, DELETE /series, POST
+// /tools/lookup, GET /series).
 #include "DicomStore.h"
 #include "ResultStore.h"
 
@@ -18,9 +19,11 @@ namespace disc
     std::vector<StoredSeries> ListPatientSeries(const std::string& patientId) override;
     std::vector<StoredStructureSet> ListPatientStructureSets(const std::string& patientId) override;
 
-    bool GetSeriesMetadata(std::string& value, const std::string& seriesId, int index) override;
-    bool SetSeriesMetadata(const std::string& seriesId, int index, const std::string& value) override;
-    bool DeleteSeriesMetadata(const std::string& seriesId, int index) override;
+    bool ReadSeriesMetadata(std::string& value, std::string& revision, const std::string& seriesId,
+                            int index) override;
+    WriteResult WriteSeriesMetadata(const std::string& seriesId, int index, const std::string& value,
+                                    const std::string& revision) override;
+    WriteResult DeleteSeriesMetadataAt(const std::string& seriesId, int index, const std::string& revision) override;
     bool DeleteSeries(const std::string& seriesId) override;
     std::vector<std::string> FindSeriesByUid(const std::string& seriesInstanceUid) override;
     std::vector<std::string> ListAllSeries() override;

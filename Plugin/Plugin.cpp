@@ -9,6 +9,8 @@
 
 #include <string>
 
+#include <unistd.h>
+
 extern "C"
 {
   ORTHANC_PLUGINS_API int32_t OrthancPluginInitialize(OrthancPluginContext* context)
@@ -35,6 +37,12 @@ extern "C"
         return 0;
       }
       disc::Configuration config = disc::ParseConfiguration(orthanc["DISC"]);
+      if (config.nodeId.empty())
+      {
+        char host[256] = {0};
+        gethostname(host, sizeof(host) - 1);
+        config.nodeId = disc::DefaultNodeId(host, orthanc.isMember("HttpPort") ? orthanc["HttpPort"].asInt() : 8042);
+      }
       if (!config.enabled)
       {
         disc::LogWarning("DISC.Enable is false: the plugin is disabled");

@@ -207,6 +207,7 @@ namespace disc
     content["Automatic"] = automatic_;
     content["Entry"] = entry_.id;
     content["Key"] = entry_.key.text;
+    content["Node"] = entry_.node;
     return content;
   }
 
@@ -221,6 +222,11 @@ namespace disc
     }
     // Short steps keep cancellation responsive (Orthanc calls Stop only between steps).
     changed_.wait_for(lock, std::chrono::milliseconds(200), [this] { return state_ != State::Running; });
+    if (state_ == State::Running && !registry_.IsOwnedHere(entry_.id))
+    {
+      lost_ = true;  // another node took the registration over (this node's lease ran out)
+      cancel_ = true;
+    }
     if (state_ == State::Uploaded)
     {
       JoinWorker();
@@ -318,7 +324,13 @@ namespace disc
       content["Error"] = e.what();
       content["ErrorKind"] = ToString(kind);
       UpdateContent(content);
-      if (kind != ErrorKind::Cancelled)  // a cancel or pause is settled in Stop
+      if (kind == ErrorKind::Cancelled && lost_)
+      {
+        Discard();  // the entry is the other node's now: nothing to write into it
+        content["Error"] = "the registration was taken over by another node";
+        UpdateContent(content);
+      }
+      else if (kind != ErrorKind::Cancelled)  // a cancel or pause is settled in Stop
       {
         Discard();
         registry_.Fail(entry_.id, e.what());
@@ -383,7 +395,8 @@ namespace disc
     step = Clock::now();
     if (!registry_.BeginCommit(entry_.id, OutputUids(outputs)))
     {
-      throw Exception(ErrorKind::BadInput, "the CBCT series " + request_.cbct.id + " was deleted during the registration");
+      throw Exception(ErrorKind::BadInput, "the registration of CBCT " + request_.cbct.id +
+                      " is no longer this node's: the CBCT was deleted, or another node took it over");
     }
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -438,7 +451,8 @@ namespace disc
     if (!registry_.Commit(entry_.id, record))
     {
       Discard();
-      const std::string reason = "the CBCT series " + request_.cbct.id + " was deleted during the registration";
+      const std::string reason = "the registration of CBCT " + request_.cbct.id +
+                                 " is no longer this node's: the CBCT was deleted, or another node took it over";
       Json::Value content = BaseContent();
       content["Error"] = reason;
       content["ErrorKind"] = ToString(ErrorKind::BadInput);

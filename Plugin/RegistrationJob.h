@@ -9,7 +9,9 @@
 // PendingUpload (-> forward to "ForwardTo", ResultForwarder.h). The commit itself (the registry
 // entry, then the outputs' marks) runs in Step, on Orthanc's job thread: Orthanc delivers a
 // cancel only between steps, so a job that commits is never cancelled, and a cancelled (or
-// paused) job discards what it uploaded. A failure discards it too.
+// paused) job discards what it uploaded. A failure discards it too. A job whose claim another
+// node took over (its lease ran out, ClaimRules.h) stops, discards and leaves the entry alone;
+// its commit would be refused anyway.
 // Progress follows the stages (RunContext); content while running: CT, CBCT, Parameters, Stage;
 // on success the results, the metrics, the seconds of each stage ("Stages") and "Forward" when
 // "ForwardTo" is set; on failure "Error" (the reason) and "ErrorKind".
@@ -83,6 +85,7 @@ namespace disc
 
     std::thread worker_;
     std::atomic<bool> cancel_{false};
+    std::atomic<bool> lost_{false};  // the claim went to another node: stop, discard, write nothing
     std::mutex mutex_;
     std::condition_variable changed_;
     State state_ = State::Idle;

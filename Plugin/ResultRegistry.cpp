@@ -1,6 +1,7 @@
 #include "ResultRegistry.h"
 
 #include "AutomationEvents.h"
+#include "Exception.h"
 
 #include <json/reader.h>
 #include <json/writer.h>
@@ -16,7 +17,8 @@ namespace disc
   namespace
   {
     const char* const kOutputSeriesKeys[] = {"CorrectedCBCT", "RegistrationSeries", "RTSTRUCTSeries"};
-    const int kIndexVersion = 2;
+    const int kIndexVersion = 3;  // 2: a single node's, without "Last"
+    const int kUpdateTries = 20;     // compare-and-swap attempts before giving up
 
     const EntryState kStates[] = {EntryState::Queued,    EntryState::Committing, EntryState::Committed,
                                   EntryState::Failed,    EntryState::Cancelled,  EntryState::Superseded};
@@ -123,6 +125,8 @@ namespace disc
     json["Record"] = entry.record;
     json["Error"] = entry.error;
     json["SupersededBy"] = entry.supersededBy;
+    json["Node"] = entry.node;
+    json["LeaseUntil"] = static_cast<Json::Int64>(entry.leaseUntil);
     return json;
   }
 
@@ -153,6 +157,8 @@ namespace disc
     entry.record = json["Record"];
     entry.error = json["Error"].asString();
     entry.supersededBy = json["SupersededBy"].asString();
+    entry.node = json["Node"].asString();
+    entry.leaseUntil = json["LeaseUntil"].isInt64() ? json["LeaseUntil"].asInt64() : 0;
     return true;
   }
 
@@ -162,36 +168,44 @@ namespace disc
   {
   }
 
+  void ResultRegistry::Configure(const ClaimSettings& settings, Clock clock)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    settings_ = settings;
+    clock_ = std::move(clock);
+  }
+
+  int64_t ResultRegistry::Now() const
+  {
+    if (clock_)
+    {
+      return clock_();
+    }
+    return std::chrono::duration_cast<std::chrono::seconds>(std::chrono::system_clock::now().time_since_epoch()).count();
+  }
+
   bool ResultRegistry::Load(const std::string& index)
   {
     Json::Value parsed;
-    const bool ok = Parse(parsed, index) && parsed.isObject() && parsed["Version"] == kIndexVersion &&
-                    parsed["CBCTs"].isArray();
+    const bool ok = Parse(parsed, index) && parsed.isObject() &&
+                    (parsed["Version"] == kIndexVersion || parsed["Version"] == 2) && parsed["CBCTs"].isArray();
     std::lock_guard<std::mutex> lock(mutex_);
     byCbct_.clear();
     if (!ok)
     {
       return false;
     }
+    lastChange_ = parsed["Last"].isInt64() ? parsed["Last"].asInt64() : 0;
     for (const Json::Value& id : parsed["CBCTs"])
     {
-      std::string text;
-      Json::Value entries;
-      if (store_ == nullptr || !id.isString() || !store_->GetSeriesMetadata(text, id.asString(), kCbctRegistrationsMetadata) ||
-          !Parse(entries, text) || !entries.isArray())
+      Entries entries;
+      std::string revision;
+      if (!id.isString() || !ReadLocked(entries, revision, id.asString()))
       {
         indexUnsaved_ = true;  // the CBCT went while the plugin was not listening
         continue;
       }
-      for (const Json::Value& json : entries)
-      {
-        RegistrationEntry entry;
-        if (EntryFromJson(entry, json) && entry.cbct == id.asString())
-        {
-          lastSequence_ = std::max(lastSequence_, entry.sequence);
-          byCbct_[entry.cbct].push_back(std::move(entry));
-        }
-      }
+      CacheLocked(id.asString(), std::move(entries));
     }
     if (indexUnsaved_)
     {
@@ -200,50 +214,266 @@ namespace disc
     return true;
   }
 
+  int64_t ResultRegistry::LastChange() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return lastChange_;
+  }
+
+  void ResultRegistry::SetLastChange(int64_t sequence)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (sequence != lastChange_ || indexUnsaved_)
+    {
+      lastChange_ = sequence;
+      SaveIndexLocked();
+    }
+  }
+
+  bool ResultRegistry::Refresh(const std::string& seriesId)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    Entries entries;
+    std::string revision;
+    ReadLocked(entries, revision, seriesId);
+    const bool has = !entries.empty();
+    CacheLocked(seriesId, std::move(entries));
+    return has;
+  }
+
+  bool ResultRegistry::ReadLocked(Entries& entries, std::string& revision, const std::string& cbctSeriesId)
+  {
+    entries.clear();
+    revision.clear();
+    if (store_ == nullptr)
+    {
+      const auto found = byCbct_.find(cbctSeriesId);
+      if (found != byCbct_.end())
+      {
+        entries = found->second;
+      }
+      return true;
+    }
+    std::string text;
+    Json::Value array;
+    if (!store_->ReadSeriesMetadata(text, revision, cbctSeriesId, kCbctRegistrationsMetadata))
+    {
+      return false;
+    }
+    if (Parse(array, text) && array.isArray())
+    {
+      for (const Json::Value& json : array)
+      {
+        RegistrationEntry entry;
+        if (EntryFromJson(entry, json) && entry.cbct == cbctSeriesId)
+        {
+          entries.push_back(std::move(entry));
+        }
+      }
+    }
+    return true;
+  }
+
+  void ResultRegistry::CacheLocked(const std::string& cbctSeriesId, Entries entries)
+  {
+    // The index is saved with the next SetLastChange or SaveChanges: until then the change log
+    // (this write's UpdatedMetadata) finds the CBCT after a crash.
+    const bool known = byCbct_.count(cbctSeriesId) != 0;
+    if (entries.empty())
+    {
+      indexUnsaved_ = indexUnsaved_ || known;
+      byCbct_.erase(cbctSeriesId);
+      return;
+    }
+    for (const RegistrationEntry& entry : entries)
+    {
+      lastSequence_ = std::max(lastSequence_, entry.sequence);
+    }
+    byCbct_[cbctSeriesId] = std::move(entries);
+    indexUnsaved_ = indexUnsaved_ || !known;
+  }
+
+  ResultRegistry::Updated ResultRegistry::UpdateLocked(const std::string& cbctSeriesId,
+                                                       const std::function<bool(Entries&)>& change)
+  {
+    for (int attempt = 0; attempt < kUpdateTries; attempt++)
+    {
+      Entries entries;
+      std::string revision;
+      ReadLocked(entries, revision, cbctSeriesId);
+      const bool existed = !revision.empty();
+      if (!change(entries))
+      {
+        CacheLocked(cbctSeriesId, entries);  // what the store holds now
+        return Updated::Unchanged;
+      }
+      WriteResult result = WriteResult::Written;
+      if (store_ != nullptr)
+      {
+        if (!entries.empty())
+        {
+          Json::Value array(Json::arrayValue);
+          for (const RegistrationEntry& entry : entries)
+          {
+            array.append(EntryToJson(entry));
+          }
+          result = store_->WriteSeriesMetadata(cbctSeriesId, kCbctRegistrationsMetadata, Compact(array), revision);
+        }
+        else if (existed)
+        {
+          result = store_->DeleteSeriesMetadataAt(cbctSeriesId, kCbctRegistrationsMetadata, revision);
+        }
+      }
+      if (result == WriteResult::Conflict)
+      {
+        continue;  // another writer came in between: apply the change to what it wrote
+      }
+      if (result == WriteResult::Gone)
+      {
+        CacheLocked(cbctSeriesId, Entries());
+        return Updated::Gone;
+      }
+      CacheLocked(cbctSeriesId, std::move(entries));
+      return Updated::Written;
+    }
+    throw Exception(ErrorKind::Server, "the registrations of CBCT " + cbctSeriesId +
+                    " kept changing under this node's writes; try again");
+  }
+
+  bool ResultRegistry::UpdateOwnLocked(const std::string& entryId, const std::function<void(RegistrationEntry&)>& change)
+  {
+    const RegistrationEntry* cached = FindLocked(entryId);
+    if (cached == nullptr)
+    {
+      return false;
+    }
+    const std::string cbct = cached->cbct;
+    bool applied = false;
+    const Updated updated = UpdateLocked(cbct, [&](Entries& entries) {
+      applied = false;
+      for (RegistrationEntry& entry : entries)
+      {
+        if (entry.id == entryId && entry.IsLive() && entry.node == settings_.node)
+        {
+          change(entry);
+          entry.time = UtcTimestamp();
+          applied = true;
+        }
+      }
+      return applied;
+    });
+    return applied && updated == Updated::Written;
+  }
+
   ResultRegistry::Claim ResultRegistry::ClaimRegistration(const ClaimRequest& request)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::vector<RegistrationEntry>& entries = byCbct_[request.cbct];
-    const RegistrationEntry* newest = nullptr;
-    for (const RegistrationEntry& entry : entries)
-    {
-      if (entry.key == request.key && (newest == nullptr || entry.sequence > newest->sequence))
+    Claim claim;
+    UpdateLocked(request.cbct, [&](Entries& entries) {
+      const int64_t now = Now();
+      const ClaimDecision decision = DecideClaim(entries, request.key, request.automatic, request.force, now);
+      if (decision.action == ClaimAction::Answer)
       {
-        newest = &entry;
+        claim = Claim{false, false, entries[decision.index]};
+        return false;
       }
-    }
-    if (newest != nullptr && !request.force)
-    {
-      const bool answers = newest->IsLive() || newest->state == EntryState::Committed ||
-                           (request.automatic && (newest->state == EntryState::Failed ||
-                                                  newest->state == EntryState::Cancelled));
-      if (answers)
+      if (decision.action == ClaimAction::TakeOver)
       {
-        return Claim{false, *newest};
+        TakeLease(entries[decision.index], settings_, now);
+        claim = Claim{true, true, entries[decision.index]};
+        return true;
       }
-    }
+      for (RegistrationEntry& stale : entries)
+      {
+        if (stale.key == request.key && LeaseExpired(stale, now))
+        {
+          stale.state = EntryState::Cancelled;  // a forced request replaces a dead node's claim
+          stale.error = "replaced by a forced request after the lease of " + stale.node + " ran out";
+        }
+      }
+      const uint64_t micros = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
+                                                      std::chrono::system_clock::now().time_since_epoch()).count());
+      lastSequence_ = std::max(lastSequence_ + 1, micros);
+      RegistrationEntry entry;
+      entry.sequence = lastSequence_;
+      entry.id = NewEntryId(entry.sequence);
+      entry.key = request.key;
+      entry.ct = request.ct;
+      entry.cbct = request.cbct;
+      entry.patient = request.patient;
+      entry.patientId = request.patientId;
+      entry.request = request.request;
+      entry.time = UtcTimestamp();
+      TakeLease(entry, settings_, now);
+      entries.push_back(entry);
+      claim = Claim{true, false, entry};
+      return true;
+    });
+    return claim;
+  }
 
-    const uint64_t now = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::microseconds>(
-                                                 std::chrono::system_clock::now().time_since_epoch()).count());
-    lastSequence_ = std::max(lastSequence_ + 1, now);
-    RegistrationEntry entry;
-    entry.sequence = lastSequence_;
-    entry.id = NewEntryId(entry.sequence);
-    entry.key = request.key;
-    entry.ct = request.ct;
-    entry.cbct = request.cbct;
-    entry.patient = request.patient;
-    entry.patientId = request.patientId;
-    entry.request = request.request;
-    entry.time = UtcTimestamp();
-    const bool firstOfCbct = entries.empty();
-    entries.push_back(entry);
-    SaveLocked(request.cbct);
-    if (firstOfCbct)
+  std::vector<RegistrationEntry> ResultRegistry::OwnLive() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<RegistrationEntry> own;
+    for (const auto& [cbct, entries] : byCbct_)
     {
-      SaveIndexLocked();
+      std::copy_if(entries.begin(), entries.end(), std::back_inserter(own),
+                   [&](const RegistrationEntry& e) { return e.IsLive() && e.node == settings_.node; });
     }
-    return Claim{true, entry};
+    return own;
+  }
+
+  std::vector<RegistrationEntry> ResultRegistry::Expired() const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int64_t now = Now();
+    std::vector<RegistrationEntry> expired;
+    for (const auto& [cbct, entries] : byCbct_)
+    {
+      std::copy_if(entries.begin(), entries.end(), std::back_inserter(expired),
+                   [&](const RegistrationEntry& e) { return LeaseExpired(e, now); });
+    }
+    return expired;
+  }
+
+  bool ResultRegistry::Renew(const std::string& entryId)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int64_t now = Now();
+    return UpdateOwnLocked(entryId, [&](RegistrationEntry& entry) { TakeLease(entry, settings_, now); });
+  }
+
+  std::optional<RegistrationEntry> ResultRegistry::TakeOver(const std::string& entryId)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const RegistrationEntry* cached = FindLocked(entryId);
+    if (cached == nullptr)
+    {
+      return std::nullopt;
+    }
+    std::optional<RegistrationEntry> taken;
+    UpdateLocked(cached->cbct, [&](Entries& entries) {
+      taken.reset();
+      const int64_t now = Now();
+      for (RegistrationEntry& entry : entries)
+      {
+        if (entry.id == entryId && LeaseExpired(entry, now))
+        {
+          TakeLease(entry, settings_, now);
+          taken = entry;
+        }
+      }
+      return taken.has_value();
+    });
+    return taken;
+  }
+
+  bool ResultRegistry::IsOwnedHere(const std::string& entryId) const
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const RegistrationEntry* entry = const_cast<ResultRegistry*>(this)->FindLocked(entryId);
+    return entry != nullptr && entry->IsLive() && entry->node == settings_.node;
   }
 
   RegistrationEntry* ResultRegistry::FindLocked(const std::string& entryId)
@@ -264,115 +494,113 @@ namespace disc
   void ResultRegistry::SetJob(const std::string& entryId, const std::string& jobId)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (RegistrationEntry* entry = FindLocked(entryId))
-    {
-      entry->jobId = jobId;
-      SaveLocked(entry->cbct);
-    }
+    UpdateOwnLocked(entryId, [&](RegistrationEntry& entry) { entry.jobId = jobId; });
   }
 
   bool ResultRegistry::BeginCommit(const std::string& entryId, const std::vector<std::string>& outputUids)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    RegistrationEntry* entry = FindLocked(entryId);
-    if (entry == nullptr || !entry->IsLive())
+    return UpdateOwnLocked(entryId, [&](RegistrationEntry& entry) {
+      entry.state = EntryState::Committing;
+      entry.outputUids = outputUids;
+    });
+  }
+
+  namespace
+  {
+    // The newer claim wins, whichever job finished first.
+    void Supersede(std::vector<RegistrationEntry>& entries, RegistrationEntry& committed)
     {
-      return false;
+      for (RegistrationEntry& other : entries)
+      {
+        if (&other == &committed || other.key.base != committed.key.base || !IsVisible(other))
+        {
+          continue;
+        }
+        RegistrationEntry& older = other.sequence < committed.sequence ? other : committed;
+        const RegistrationEntry& newer = &older == &other ? committed : other;
+        older.state = EntryState::Superseded;
+        older.supersededBy = newer.id;
+      }
     }
-    entry->state = EntryState::Committing;
-    entry->outputUids = outputUids;
-    entry->time = UtcTimestamp();
-    const std::string cbct = entry->cbct;
-    SaveLocked(cbct);
-    return FindLocked(entryId) != nullptr;  // the save drops the entries of a deleted CBCT
   }
 
   bool ResultRegistry::Commit(const std::string& entryId, const Json::Value& record)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    RegistrationEntry* entry = FindLocked(entryId);
-    if (entry == nullptr || entry->state != EntryState::Committing)
+    const RegistrationEntry* cached = FindLocked(entryId);
+    if (cached == nullptr)
     {
       return false;
     }
-    entry->state = EntryState::Committed;
-    entry->record = record;
-    entry->outputUids.clear();  // the record names the outputs now
-    entry->time = UtcTimestamp();
-    SupersedeLocked(*entry);
-    const std::string cbct = entry->cbct;
-    SaveLocked(cbct);
-    return FindLocked(entryId) != nullptr;
-  }
-
-  void ResultRegistry::SupersedeLocked(RegistrationEntry& committed)
-  {
-    for (RegistrationEntry& other : byCbct_[committed.cbct])
-    {
-      if (&other == &committed || other.key.base != committed.key.base || !IsVisible(other))
+    bool committed = false;
+    const Updated updated = UpdateLocked(cached->cbct, [&](Entries& entries) {
+      committed = false;
+      for (RegistrationEntry& entry : entries)
       {
-        continue;
+        if (entry.id == entryId && entry.state == EntryState::Committing && entry.node == settings_.node)
+        {
+          entry.state = EntryState::Committed;
+          entry.record = record;
+          entry.outputUids.clear();  // the record names the outputs now
+          entry.time = UtcTimestamp();
+          Supersede(entries, entry);
+          committed = true;
+          break;
+        }
       }
-      // The newer claim wins, whichever job finished first.
-      RegistrationEntry& older = other.sequence < committed.sequence ? other : committed;
-      const RegistrationEntry& newer = &older == &other ? committed : other;
-      older.state = EntryState::Superseded;
-      older.supersededBy = newer.id;
-    }
+      return committed;
+    });
+    return committed && updated == Updated::Written;
   }
 
   void ResultRegistry::Fail(const std::string& entryId, const std::string& error)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (RegistrationEntry* entry = FindLocked(entryId))
-    {
-      entry->state = EntryState::Failed;
-      entry->error = error;
-      entry->outputUids.clear();
-      entry->time = UtcTimestamp();
-      SaveLocked(entry->cbct);
-    }
+    UpdateOwnLocked(entryId, [&](RegistrationEntry& entry) {
+      entry.state = EntryState::Failed;
+      entry.error = error;
+      entry.outputUids.clear();
+    });
   }
 
   void ResultRegistry::Cancel(const std::string& entryId)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (RegistrationEntry* entry = FindLocked(entryId))
-    {
-      entry->state = EntryState::Cancelled;
-      entry->outputUids.clear();
-      entry->time = UtcTimestamp();
-      SaveLocked(entry->cbct);
-    }
+    UpdateOwnLocked(entryId, [&](RegistrationEntry& entry) {
+      entry.state = EntryState::Cancelled;
+      entry.outputUids.clear();
+    });
   }
 
   void ResultRegistry::Requeue(const std::string& entryId)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (RegistrationEntry* entry = FindLocked(entryId))
-    {
-      entry->state = EntryState::Queued;
-      entry->outputUids.clear();
-      entry->time = UtcTimestamp();
-      SaveLocked(entry->cbct);
-    }
+    UpdateOwnLocked(entryId, [&](RegistrationEntry& entry) {
+      entry.state = EntryState::Queued;
+      entry.outputUids.clear();
+    });
   }
 
   void ResultRegistry::Remove(const std::string& entryId)
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (auto& [cbct, entries] : byCbct_)
+    const RegistrationEntry* cached = FindLocked(entryId);
+    if (cached == nullptr)
     {
-      const auto found = std::find_if(entries.begin(), entries.end(),
-                                      [&](const RegistrationEntry& e) { return e.id == entryId; });
-      if (found != entries.end())
-      {
-        entries.erase(found);
-        const std::string id = cbct;
-        SaveLocked(id);
-        return;
-      }
+      return;
     }
+    UpdateLocked(cached->cbct, [&](Entries& entries) {
+      const auto found = std::find_if(entries.begin(), entries.end(), [&](const RegistrationEntry& e) {
+        return e.id == entryId && e.IsLive() && e.node == settings_.node;
+      });
+      if (found == entries.end())
+      {
+        return false;
+      }
+      entries.erase(found);
+      return true;
+    });
   }
 
   std::optional<RegistrationEntry> ResultRegistry::Find(const std::string& entryId) const
@@ -414,7 +642,7 @@ namespace disc
     std::lock_guard<std::mutex> lock(mutex_);
     if (byCbct_.erase(seriesId) != 0)
     {
-      unsaved_.erase(seriesId);  // its metadata went with it
+      deletedOutputs_.erase(seriesId);  // its metadata went with it
       indexUnsaved_ = true;
       return true;
     }
@@ -427,7 +655,7 @@ namespace disc
                     entries.end());
       if (entries.size() != before)
       {
-        unsaved_.insert(cbct);
+        deletedOutputs_[cbct].insert(seriesId);
         changed = true;
       }
     }
@@ -437,43 +665,24 @@ namespace disc
   void ResultRegistry::SaveChanges()
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    const std::set<std::string> cbcts = std::move(unsaved_);
-    unsaved_.clear();
-    for (const std::string& cbct : cbcts)
+    const std::map<std::string, std::set<std::string>> deleted = std::move(deletedOutputs_);
+    deletedOutputs_.clear();
+    for (const auto& [cbct, outputs] : deleted)
     {
-      SaveLocked(cbct);
+      // Whichever node wrote them: a registration whose output is gone is forgotten.
+      UpdateLocked(cbct, [&](Entries& entries) {
+        const size_t before = entries.size();
+        entries.erase(std::remove_if(entries.begin(), entries.end(),
+                                     [&](const RegistrationEntry& e) {
+                                       return IsVisible(e) && std::any_of(outputs.begin(), outputs.end(),
+                                                                          [&](const std::string& s) { return HasOutput(e, s); });
+                                     }),
+                      entries.end());
+        return entries.size() != before;
+      });
     }
     if (indexUnsaved_)
     {
-      SaveIndexLocked();
-    }
-  }
-
-  void ResultRegistry::SaveLocked(const std::string& cbctSeriesId)
-  {
-    auto found = byCbct_.find(cbctSeriesId);
-    if (store_ == nullptr || found == byCbct_.end())
-    {
-      return;
-    }
-    bool exists;
-    if (found->second.empty())
-    {
-      store_->DeleteSeriesMetadata(cbctSeriesId, kCbctRegistrationsMetadata);
-      exists = false;
-    }
-    else
-    {
-      Json::Value array(Json::arrayValue);
-      for (const RegistrationEntry& entry : found->second)
-      {
-        array.append(EntryToJson(entry));
-      }
-      exists = store_->SetSeriesMetadata(cbctSeriesId, kCbctRegistrationsMetadata, Compact(array));
-    }
-    if (!exists)
-    {
-      byCbct_.erase(found);  // no entries, or the CBCT is gone
       SaveIndexLocked();
     }
   }
@@ -487,6 +696,7 @@ namespace disc
     }
     Json::Value index(Json::objectValue);
     index["Version"] = kIndexVersion;
+    index["Last"] = static_cast<Json::Int64>(lastChange_);
     index["CBCTs"] = Json::Value(Json::arrayValue);
     for (const auto& [cbct, entries] : byCbct_)
     {
@@ -532,6 +742,7 @@ namespace disc
       record["Entry"] = entry.id;
       record["Key"] = entry.key.text;
       record["State"] = ToString(entry.state);
+      record["Node"] = entry.node;
       record["Superseded"] = entry.state == EntryState::Superseded;
       if (!entry.supersededBy.empty())
       {

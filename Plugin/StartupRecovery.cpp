@@ -41,7 +41,24 @@ namespace disc
     }
   }
 
-  RecoveryReport RecoverAtStartup(ResultRegistry& registry, IResultStore& store)
+  std::vector<std::string> RemoveJournaledOutputs(const RegistrationEntry& entry, IResultStore& store)
+  {
+    std::vector<std::string> removed;
+    for (const std::string& uid : entry.outputUids)
+    {
+      for (const std::string& seriesId : store.FindSeriesByUid(uid))
+      {
+        const Json::Value mark = ReadMark(store, seriesId);
+        if ((mark.isNull() || mark["Entry"].asString() == entry.id) && store.DeleteSeries(seriesId))
+        {
+          removed.push_back(seriesId);
+        }
+      }
+    }
+    return removed;
+  }
+
+  RecoveryReport RecoverAtStartup(ResultRegistry& registry, IResultStore& store, const std::vector<std::string>* scan)
   {
     RecoveryReport report;
     std::set<std::string> deleted;
@@ -52,37 +69,34 @@ namespace disc
       }
     };
 
-    // 1. The journals of interrupted jobs.
-    for (const RegistrationEntry& entry : registry.Live())
+    // 1. The journals of this node's interrupted jobs.
+    for (const RegistrationEntry& entry : registry.OwnLive())
     {
-      for (const std::string& uid : entry.outputUids)
+      for (const std::string& seriesId : RemoveJournaledOutputs(entry, store))
       {
-        for (const std::string& seriesId : store.FindSeriesByUid(uid))
-        {
-          const Json::Value mark = ReadMark(store, seriesId);
-          if (mark.isNull() || mark["Entry"].asString() == entry.id)
-          {
-            remove(seriesId);
-          }
-        }
+        deleted.insert(seriesId);
+        report.deletedSeries.push_back(seriesId);
       }
       registry.Requeue(entry.id);
-      report.toResubmit.push_back(*registry.Find(entry.id));
+      if (const std::optional<RegistrationEntry> requeued = registry.Find(entry.id))
+      {
+        report.toResubmit.push_back(*requeued);
+      }
     }
 
-    // 2. Pending marks; 4. candidates.
+    // 2. Pending marks; 4. candidates (their entries may have been written by another node).
     const std::vector<std::string> all = store.ListAllSeries();
     const std::set<std::string> existing(all.begin(), all.end());
-    for (const std::string& seriesId : all)
+    for (const std::string& seriesId : scan != nullptr ? *scan : all)
     {
-      if (deleted.count(seriesId) != 0)
+      if (deleted.count(seriesId) != 0 || existing.count(seriesId) == 0)
       {
         continue;
       }
       Json::Value mark = ReadMark(store, seriesId);
       if (mark.isNull())
       {
-        if (!registry.HasEntries(seriesId))
+        if (!registry.HasEntries(seriesId) && !registry.Refresh(seriesId))
         {
           report.unregistered.push_back(seriesId);
         }

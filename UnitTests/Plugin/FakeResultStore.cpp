@@ -20,35 +20,71 @@ namespace disc
       return "";
     }
     const auto value = series->second.metadata.find(index);
-    return value == series->second.metadata.end() ? "" : value->second;
+    return value == series->second.metadata.end() ? "" : value->second.text;
   }
 
-  bool FakeResultStore::GetSeriesMetadata(std::string& value, const std::string& seriesId, int index)
+  void FakeResultStore::BeforeWrite()
+  {
+    if (beforeWrite)
+    {
+      const std::function<void()> write = std::move(beforeWrite);
+      beforeWrite = nullptr;
+      write();
+    }
+  }
+
+  bool FakeResultStore::ReadSeriesMetadata(std::string& value, std::string& revision, const std::string& seriesId,
+                                           int index)
   {
     const auto series = series_.find(seriesId);
     if (series == series_.end() || series->second.metadata.count(index) == 0)
     {
       return false;
     }
-    value = series->second.metadata[index];
+    value = series->second.metadata[index].text;
+    revision = std::to_string(series->second.metadata[index].revision);
     return true;
   }
 
-  bool FakeResultStore::SetSeriesMetadata(const std::string& seriesId, int index, const std::string& value)
+  WriteResult FakeResultStore::WriteSeriesMetadata(const std::string& seriesId, int index, const std::string& value,
+                                                   const std::string& revision)
   {
+    BeforeWrite();
     const auto series = series_.find(seriesId);
     if (series == series_.end())
     {
-      return false;
+      return WriteResult::Gone;
     }
-    series->second.metadata[index] = value;
-    return true;
+    const auto found = series->second.metadata.find(index);
+    if (found == series->second.metadata.end())
+    {
+      series->second.metadata[index] = Value{value, 0};
+      return WriteResult::Written;
+    }
+    if (revision.empty() || revision != std::to_string(found->second.revision))
+    {
+      conflicts++;
+      return WriteResult::Conflict;
+    }
+    found->second = Value{value, found->second.revision + 1};
+    return WriteResult::Written;
   }
 
-  bool FakeResultStore::DeleteSeriesMetadata(const std::string& seriesId, int index)
+  WriteResult FakeResultStore::DeleteSeriesMetadataAt(const std::string& seriesId, int index, const std::string& revision)
   {
+    BeforeWrite();
     const auto series = series_.find(seriesId);
-    return series != series_.end() && series->second.metadata.erase(index) != 0;
+    if (series == series_.end() || series->second.metadata.count(index) == 0)
+    {
+      return WriteResult::Gone;
+    }
+    if (revision != std::to_string(series->second.metadata[index].revision))
+    {
+      conflicts++;
+      return WriteResult::Conflict;
+    }
+    series->second.metadata.erase(index);
+    return WriteResult::Written;
   }
 
   bool FakeResultStore::DeleteSeries(const std::string& seriesId)

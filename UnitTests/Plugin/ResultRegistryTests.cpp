@@ -174,9 +174,11 @@ namespace disc
     const std::string running = registry.ClaimRegistration(Request("ct", "cbct2", 7)).entry.id;
     EXPECT_NE(std::string::npos, store.Metadata("cbct", kCbctRegistrationsMetadata).find(done));
     EXPECT_NE(std::string::npos, store.Metadata("cbct2", kCbctRegistrationsMetadata).find(running));
+    registry.SetLastChange(12);  // the index is saved with the change log's position
 
     ResultRegistry restored(&store, nullptr);
     ASSERT_TRUE(restored.Load(index));
+    EXPECT_EQ(12, restored.LastChange());
     EXPECT_EQ(1u, restored.Size());
     ASSERT_EQ(1u, restored.Live().size());
     EXPECT_EQ(running, restored.Live()[0].id);
