@@ -8,6 +8,7 @@
 #include <chrono>
 #include <ctime>
 #include <set>
+#include <thread>
 
 namespace disc
 {
@@ -24,11 +25,18 @@ namespace disc
 
     void SaveRegistryIndex(const std::string& serialized)
     {
-      if (OrthancPluginSetGlobalProperty(GetOrthancContext(), kRegistryProperty, serialized.c_str()) !=
-          OrthancPluginErrorCode_Success)
+      // On PostgreSQL a write may lose a serialization conflict with another node's transaction
+      // (Orthanc does not retry this one): try again; the next change saves it anyway.
+      for (int attempt = 0; attempt < 5; attempt++)
       {
-        LogError("cannot save the index of registrations");
+        if (OrthancPluginSetGlobalProperty(GetOrthancContext(), kRegistryProperty, serialized.c_str()) ==
+            OrthancPluginErrorCode_Success)
+        {
+          return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(50 * (attempt + 1)));
       }
+      LogWarning("cannot save the index of registrations now; it is saved with the next change");
     }
 
     // What the registry keeps to submit the registration again after a restart.
@@ -142,10 +150,12 @@ namespace disc
       {
         existing.outcome = found->second;
       }
-      else  // nobody here waits on it: its job answers
+      else  // nobody here waits on it: its job answers (on its node)
       {
         existing.registration["ID"] = claimed.entry.jobId;
         existing.registration["Path"] = "/jobs/" + claimed.entry.jobId;
+        existing.registration["Entry"] = claimed.entry.id;
+        existing.registration["Node"] = claimed.entry.node;
       }
     }
     else

@@ -10,7 +10,8 @@ study with disc-integration-case; sends the CT and RTSTRUCT by POST /instances a
 C-STORE (storescu) so that the automatic path runs; then checks jobs, outputs (dciodvfy, Dice
 against the truth), the REST API's answers and errors, cancellation, and that an unusable series
 fails with nothing written; outputs_checks.py checks what the outputs are worth downstream;
-fault_checks.py (its own Orthanc, 4 ports above) cancels and kills jobs in every stage and restarts.
+fault_checks.py (its own Orthanc, 4 ports above) cancels and kills jobs in every stage and restarts;
+multinode_checks.py runs 3 nodes on one PostgreSQL index (ports 10 to 12 and 20 above).
 Python standard library only; outputs_checks.py runs reg_reader.py with Debian's python3 (pydicom).
 """
 
@@ -29,6 +30,7 @@ import urllib.request
 
 import fault_checks
 import inputs_checks
+import multinode_checks
 import outputs_checks
 import review_checks
 
@@ -431,6 +433,7 @@ def main():
           % (time.time() - stopping, process.returncode))
     fault_checks.run(api, BUILD, work, plugin, case)
     inputs_checks.run(api, case, work, plugin, HTTP_PORT + 6, DICOM_PORT + 6)
+    multinode_checks.run(api, BUILD, work, plugin, case)
 
     with open(log) as f:
         crashes = [l for l in f if re.search(r"Segmentation|terminate called|Aborted", l)]
