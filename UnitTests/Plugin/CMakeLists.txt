@@ -13,6 +13,7 @@ add_executable(disc-plugin-tests
   SeriesClassifierTests.cpp
   RegistrationRequestTests.cpp
   ResultRegistryTests.cpp
+  ClaimTests.cpp
   AutoTriggerTests.cpp
   JobOutcomeTests.cpp
   RequestFuzzTests.cpp
