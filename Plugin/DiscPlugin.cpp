@@ -241,6 +241,7 @@ namespace disc
   {
     int64_t last = registry_.LastChange();
     std::set<std::string> updated;
+    std::vector<std::string> stable;
     bool reaches = true;
     for (int page = 0; page < kChangesPagesPerTick; page++)
     {
@@ -274,6 +275,10 @@ namespace disc
         {
           newSeries->push_back(id);
         }
+        else if (type == "StableSeries" && newSeries == nullptr)
+        {
+          stable.push_back(id);
+        }
       }
       if (changes["Done"].asBool() || list.empty())
       {
@@ -284,9 +289,33 @@ namespace disc
     {
       registry_.Refresh(id);  // another node's registrations (or ours, or an unrelated metadata)
     }
+    for (const std::string& id : stable)
+    {
+      OfferStableSeries(id);
+    }
     registry_.SaveChanges();
     registry_.SetLastChange(last);
     return reaches;
+  }
+
+  void DiscPlugin::OfferStableSeries(const std::string& seriesId)
+  {
+    {
+      std::lock_guard<std::mutex> lock(stableMutex_);
+      if (stableHere_.erase(seriesId) != 0)
+      {
+        return;  // this node received it: its change callback gave it to the trigger already
+      }
+    }
+    // Received by another node (which may not run the plugin): offered to the automation here
+    // too, the claim decides who runs it. Only CBCTs nobody registered yet, so that the other
+    // nodes' series are not reported as skipped on every node.
+    StoredSeries series;
+    if (config_.automaticProcessing && !registry_.HasEntries(seriesId) && store_.LookupSeries(series, seriesId) &&
+        IsCbct(series, config_.cbct))
+    {
+      trigger_.Enqueue(seriesId);
+    }
   }
 
   void DiscPlugin::KeepClaims()
@@ -435,6 +464,10 @@ namespace disc
   {
     if (config_.automaticProcessing)
     {
+      {
+        std::lock_guard<std::mutex> lock(stableMutex_);
+        stableHere_.insert(seriesId);
+      }
       trigger_.Enqueue(seriesId);
     }
   }

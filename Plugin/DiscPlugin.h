@@ -11,7 +11,7 @@
 // automatic trigger; the trigger starts after it.
 //
 // Several nodes on one index: then, every second, the same thread follows the change log (the
-// registrations other nodes write, deletions), renews the leases of this node's registrations
+// registrations other nodes write, deletions, CBCTs other nodes received), renews the leases of this node's registrations
 // (and cancels those whose Orthanc job ended without a word: cancelled while still pending),
 // and takes over the registrations whose node's lease ran out. A single node runs the same.
 #include "AutoTrigger.h"
@@ -27,6 +27,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 
 namespace disc
@@ -82,6 +83,7 @@ namespace disc
     // Reads the change log since the registry's last change; `newSeries` (when not null)
     // receives the series created meanwhile. False when the log no longer reaches back there.
     bool FollowChanges(std::vector<std::string>* newSeries);
+    void OfferStableSeries(const std::string& seriesId);
     void KeepClaims();
     void TakeOver(const RegistrationEntry& expired);
     void SaveRegistryChanges();
@@ -97,6 +99,8 @@ namespace disc
     std::mutex recoveredMutex_;
     std::condition_variable recoveredChanged_;
     bool recovered_ = false;
+    std::mutex stableMutex_;
+    std::set<std::string> stableHere_;  // StableSeries this node's callback saw, until the change log shows them
     std::mutex outcomesMutex_;
     std::map<std::string, std::shared_ptr<JobOutcome>> outcomes_;  // by entry, for repeated synchronous requests
   };

@@ -9,6 +9,7 @@ packages=(
   libfftw3-dev  # ITK's FFT module links it; the ITK package only recommends it
   libdcmtk-dev dcmtk
   orthanc orthanc-dev orthanc-webviewer
+  orthanc-postgresql postgresql  # several nodes on one index (UnitTests/Integration/multinode_checks.py)
   libjsoncpp-dev zlib1g-dev
   libgtest-dev
   dicom3tools

@@ -166,3 +166,40 @@ namespace disc
     EXPECT_EQ(WriteParameters(defaults.parameters), WriteParameters(sample.parameters));
   }
 }
+
+namespace disc
+{
+  TEST(Configuration, NodeIdAndLeaseForSeveralNodes)
+  {
+    const Configuration defaults = ParseConfiguration(JsonText("{}"));
+    EXPECT_EQ("", defaults.nodeId);  // filled by the plugin with DefaultNodeId
+    EXPECT_EQ(60, defaults.leaseSeconds);
+    const Configuration set = ParseConfiguration(JsonText(R"({"NodeId": "gpu-1.site_a:8042", "LeaseSeconds": 20})"));
+    EXPECT_EQ("gpu-1.site_a:8042", set.nodeId);
+    EXPECT_EQ(20, set.leaseSeconds);
+    EXPECT_NE(std::string::npos, ErrorOf(R"({"NodeId": "a b"})").find("DISC.NodeId"));
+    EXPECT_NE(std::string::npos, ErrorOf(R"({"NodeId": 3})").find("DISC.NodeId"));
+    EXPECT_NE(std::string::npos, ErrorOf(R"({"LeaseSeconds": 2})").find("DISC.LeaseSeconds"));
+    EXPECT_EQ("host-7:8042", DefaultNodeId("host-7", 8042));
+    EXPECT_EQ("orthanc:9000", DefaultNodeId("", 9000));
+  }
+
+  TEST(Configuration, TheTwoNodeSamplesAreValidAndDiffer)
+  {
+    std::string nodes[2];
+    for (int n = 0; n < 2; n++)
+    {
+      std::ifstream file(std::string(DISC_SOURCE_DIR "/Resources/Deployment/orthanc-node-") + "ab"[n] + ".json");
+      ASSERT_TRUE(file.good());
+      std::stringstream text;
+      text << file.rdbuf();
+      const Json::Value orthanc = JsonText(text.str());
+      EXPECT_TRUE(orthanc["CheckRevisions"].asBool());
+      EXPECT_FALSE(orthanc["PostgreSQL"]["Lock"].asBool());
+      EXPECT_TRUE(orthanc["PostgreSQL"]["EnableIndex"].asBool());
+      nodes[n] = ParseConfiguration(orthanc["DISC"]).nodeId;
+    }
+    EXPECT_FALSE(nodes[0].empty());
+    EXPECT_NE(nodes[0], nodes[1]);
+  }
+}
