@@ -34,7 +34,7 @@ namespace disc
         {
           return;
         }
-        std::this_thread::sleep_for(std::chrono::milliseconds(50 * (attempt + 1)));
+        std::this_thread::sleep_for(std::chrono::milliseconds(20 * (attempt + 1)));  // under the registry lock: short
       }
       LogWarning("cannot save the index of registrations now; it is saved with the next change");
     }

@@ -219,7 +219,7 @@ namespace disc
         const Json::Value ct = Tags("/series/" + record["CT"].asString());
         Json::Value item(Json::objectValue);
         for (const char* key : {"Registration", "CT", "CBCT", "CorrectedCBCT", "RTSTRUCT", "PatientID", "Time",
-                                "Seconds", "Device", "Automatic", "State"})
+                                "Seconds", "Device", "Node", "Automatic", "State"})
         {
           item[key] = record[key];
         }

@@ -318,7 +318,8 @@ function renderMetrics() {
   for (const [stage, seconds] of Object.entries(record.Stages || {})) {
     rows.push(metricRow("Seconds: " + stage, seconds.toFixed(2)));
   }
-  rows.push(metricRow("Seconds in all", fixed(record.Seconds, 1)), metricRow("Device", record.Device));
+  rows.push(metricRow("Seconds in all", fixed(record.Seconds, 1)), metricRow("Device", record.Device),
+    metricRow("Node", record.Node || "-"));
   control("metrics").tBodies[0].replaceChildren(...rows);
 }
 
