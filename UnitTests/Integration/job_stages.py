@@ -43,7 +43,7 @@ def main():
         job = api.wait_for(lambda: (lambda j: j if j["State"] in ("Success", "Failure") else None)(
             node.get("/jobs/" + answer["ID"])), 1800, "the job")
         after = node.get("/statistics")
-        print(json.dumps({"State": job["State"], "Seconds": job["Content"].get("Seconds"),
+        print(json.dumps({"State": job["State"], "Error": job["Content"].get("Error"), "Seconds": job["Content"].get("Seconds"),
                           "Stages": job["Content"].get("Stages"),
                           "Changes": node.get("/changes?last")["Last"] - changes,
                           "InstancesWritten": after["CountInstances"] - stored["CountInstances"],
