@@ -152,10 +152,14 @@ namespace disc
       }
       else  // nobody here waits on it: its job answers (on its node)
       {
-        existing.registration["ID"] = claimed.entry.jobId;
-        existing.registration["Path"] = "/jobs/" + claimed.entry.jobId;
+        if (!claimed.entry.jobId.empty())  // empty: its node is submitting the job right now
+        {
+          existing.registration["ID"] = claimed.entry.jobId;
+          existing.registration["Path"] = "/jobs/" + claimed.entry.jobId;
+        }
         existing.registration["Entry"] = claimed.entry.id;
         existing.registration["Node"] = claimed.entry.node;
+        existing.registration["State"] = ToString(claimed.entry.state);
       }
     }
     else
