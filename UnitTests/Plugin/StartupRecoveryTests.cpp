@@ -126,4 +126,28 @@ namespace disc
     const RecoveryReport report = RecoverAtStartup(registry_, store_);
     EXPECT_EQ(std::vector<std::string>{"ct"}, report.unregistered);
   }
+
+  TEST_F(StartupRecoveryTest, OnlyTheSeriesNewSinceTheLastStartAreScanned)
+  {
+    store_.AddSeries("old-ct", "uid-old");
+    store_.AddSeries("orphan", "uid-orphan");
+    store_.SetSeriesMetadata("orphan", kOutputMarkMetadata, Mark("gone-entry", "pending"));
+    const std::vector<std::string> newSeries{"ct", "deleted-meanwhile"};
+    const RecoveryReport report = RecoverAtStartup(registry_, store_, &newSeries);
+    EXPECT_EQ(std::vector<std::string>{"ct"}, report.unregistered);  // not old-ct
+    EXPECT_TRUE(report.deletedSeries.empty());                      // the orphan is older
+  }
+
+  TEST_F(StartupRecoveryTest, ACandidateRegisteredByAnotherNodeIsNoCandidate)
+  {
+    ResultRegistry other(&store_, nullptr);
+    other.Configure(ClaimSettings{"other-node", 60});
+    const std::string theirs = other.ClaimRegistration(Request(7)).entry.id;  // unknown to registry_
+    const std::vector<std::string> newSeries{"cbct"};
+    const RecoveryReport report = RecoverAtStartup(registry_, store_, &newSeries);
+    EXPECT_TRUE(report.unregistered.empty());
+    EXPECT_TRUE(report.toResubmit.empty());  // live, but the other node's to run or to lose
+    ASSERT_TRUE(registry_.Find(theirs));
+    EXPECT_EQ("other-node", registry_.Find(theirs)->node);
+  }
 }
