@@ -7,7 +7,9 @@ each with its DISC.NodeId and a short DISC.LeaseSeconds. Checks:
      every node lists all 12 with the node that ran each;
   2. concurrent requests of one CBCT on all 3 nodes (and that node's automation): one job;
   3. kill -9 of the node running a job: another node finishes the registration once the lease ran
-     out, with no partial output; the killed node, restarted, does not run it again.
+     out, with no partial output; the killed node, restarted, does not run it again;
+  4. a job cancelled while still pending in Orthanc's queue (no step, no stop callback) is
+     recorded cancelled, and not run again after a restart.
 
 run(api, build, work, plugin, case) is called by run_integration.py (`api` is that module); its
 nodes take the ports 10 to 12 above run_integration's, PostgreSQL 20 above the HTTP port.
@@ -239,6 +241,41 @@ def kill_running_node(api, nodes, case, work):
     fault_checks.check_store(api, victim, type("Sent", (), {"sources": SOURCES}), "after the kill")
 
 
+def cancelled_while_pending(api, nodes, case, work):
+    print("A job cancelled while pending in Orthanc's queue is recorded, not run after a restart")
+    node = nodes[2]
+    patient = "DISC-MN-PENDING"
+    ct = node.upload(clone(case, work, "ct", patient))
+    node.upload(clone(case, work, "rtstruct", patient))
+    cbct = node.upload(clone(case, work, "cbct", patient, (500, "CBCT pending")))
+    jobs = []
+    for n in range(3):  # Orthanc runs 2 jobs at once ("ConcurrentJobs"): the third waits, pending
+        parameters = dict(LONG, MaxIterationsPerLevel=LONG["MaxIterationsPerLevel"] + n)
+        status, answer = node.request("POST", "/disc/register", {"CT": ct, "CBCT": cbct, "Force": True,
+                                                                 "Parameters": parameters})
+        jobs.append(answer.get("ID"))
+    pending = node.get("/jobs/%s" % jobs[2])["State"]
+    for job_id in reversed(jobs):
+        node.request("POST", "/jobs/%s/cancel" % job_id, b"")
+    if not api.check(pending == "Pending", "the third job was pending when cancelled (%s)" % pending):
+        return
+
+    def entry_state():
+        status, entries = node.request("GET", "/series/%s/metadata/5471" % cbct)  # kCbctRegistrationsMetadata
+        states = [e["State"] for e in entries if e.get("Job") == jobs[2]] if status == 200 else []
+        return states[0] if states and states[0] == "cancelled" else None
+    try:
+        api.wait_for(entry_state, 30, "the pending job's entry to be cancelled")
+        api.check(True, "the entry of the job cancelled while pending is cancelled")
+    except RuntimeError as error:
+        api.check(False, str(error))
+    node.restart(signal.SIGKILL)
+    time.sleep(LEASE_SECONDS + 2)  # time for a wrong resubmission or take-over to show
+    running = [j for _, j in jobs_of(nodes, cbct) if j["State"] in ("Pending", "Running")]
+    api.check(not running and node.registrations(cbct) == [],
+              "after a restart nothing of it runs and nothing is listed (%d running)" % len(running))
+
+
 def run(api, build, work, plugin, case):
     print("Several nodes on one PostgreSQL index")
     started = time.time()
@@ -255,6 +292,7 @@ def run(api, build, work, plugin, case):
         exactly_once(api, nodes, case, work)
         concurrent_claims(api, nodes, case, work)
         kill_running_node(api, nodes, case, work)
+        cancelled_while_pending(api, nodes, case, work)
     except Exception as error:  # a broken step is a failure, never a crash of the runner
         api.check(False, "multi-node: unexpected error: %s" % error)
     finally:
