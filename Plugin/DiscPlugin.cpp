@@ -337,7 +337,7 @@ namespace disc
           LogWarning("registration " + entry.id + ": its job " + entry.jobId + " ended before it started; cancelled");
           registry_.Cancel(entry.id);
         }
-        else if (entry.leaseUntil - now < config_.leaseSeconds * 2 / 3 && !registry_.Renew(entry.id))
+        else if ((entry.leaseUntil - now) * 3 <= config_.leaseSeconds * 2 && !registry_.Renew(entry.id))
         {
           LogWarning("registration " + entry.id + ": the claim is no longer this node's; its job stops");
         }

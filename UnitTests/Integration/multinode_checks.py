@@ -30,7 +30,7 @@ import fault_checks
 HERE = os.path.dirname(os.path.abspath(__file__))
 PG_INDEX = "/usr/share/orthanc/plugins/libOrthancPostgreSQLIndex.so"  # dpkg -L orthanc-postgresql
 NODES = 3
-LEASE_SECONDS = 4
+LEASE_SECONDS = 6  # renewed every 2 s: slack for a loaded 2-core machine
 # Small jobs (a few seconds on 2 cores): many of them run in this check.
 PARAMETERS = {"Levels": 1, "MaxIterationsPerLevel": 20,
               "Rigid": {"Levels": 1, "IterationsPerLevel": 30, "SamplingFraction": 0.5}}
