@@ -20,6 +20,7 @@ import json
 import os
 import shutil
 import signal
+import socket
 import subprocess
 import tempfile
 import threading
@@ -61,6 +62,9 @@ class PostgreSQL:
         self.user = "postgres" if os.geteuid() == 0 else None
 
     def start(self):
+        with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+            if probe.connect_ex(("127.0.0.1", self.port)) == 0:  # the checks would talk to that server
+                raise RuntimeError("port %d for PostgreSQL is already in use; set DISC_TEST_HTTP_PORT" % self.port)
         os.makedirs(self.data)
         if self.user:
             shutil.chown(self.folder, self.user)
