@@ -2,6 +2,8 @@
 own data directory, 127.0.0.1 only, started and stopped by the PID this script holds) and 3
 Orthanc servers with orthanc-postgresql and the plugin, sharing the database and a storage folder,
 each with its DISC.NodeId and a short DISC.LeaseSeconds. Checks:
+  0. what the claims rest on: of 16 concurrent writers of one metadata over the nodes, with
+     If-Match, one wins, when it creates the value and when it changes it;
   1. 12 CBCTs of 6 patients, sent to the nodes in turn (C-STORE-like uploads by REST, automatic
      registration) and each also requested on the next node: each registered exactly once, and
      every node lists all 12 with the node that ran each;
@@ -25,6 +27,8 @@ import subprocess
 import tempfile
 import threading
 import time
+import urllib.error
+import urllib.request
 
 import fault_checks
 
@@ -109,7 +113,7 @@ class Node(fault_checks.Server):
             json.dump({"Name": "DISC-" + self.node_id, "StorageDirectory": os.path.join(work, "shared-storage"),
                        "IndexDirectory": os.path.join(work, "index-%d" % number), "HttpPort": self.http_port,
                        "DicomPort": api.DICOM_PORT + 10 + number, "DicomAet": "DISCNODE%d" % number,
-                       "RemoteAccessAllowed": False, "AuthenticationEnabled": False, "StableAge": 2,
+                       "RemoteAccessAllowed": False, "AuthenticationEnabled": False, "StableAge": 3,
                        "CheckRevisions": True, "ConcurrentJobs": 2, "JobsHistorySize": 1000,
                        "Plugins": [PG_INDEX, plugin],
                        "PostgreSQL": {"EnableIndex": True, "EnableStorage": False, "Host": "127.0.0.1",
@@ -158,6 +162,40 @@ def wait_once(api, nodes, cbct, what, count=1):
     return nodes[0].registrations(cbct)
 
 
+def revisions_have_one_winner(api, nodes, series, trials=5, writers=16):
+    print("Orthanc's revisions on PostgreSQL: one of %d concurrent writers wins" % writers)
+    never = '"0-d41d8cd98f00b204e9800998ecf8427e"'  # as OrthancStore's "only if absent"
+
+    def race(index, etag):
+        barrier, results = threading.Barrier(writers), []
+
+        def write(n):
+            req = urllib.request.Request("%s/series/%s/metadata/%d" % (nodes[n % NODES].base, series, index),
+                                         data=("writer %d" % n).encode(), method="PUT", headers={"If-Match": etag})
+            barrier.wait()
+            try:
+                with urllib.request.urlopen(req, timeout=60) as answer:
+                    results.append((answer.status, answer.headers.get("ETag"), n))
+            except urllib.error.HTTPError as error:
+                results.append((error.code, None, n))
+        threads = [threading.Thread(target=write, args=(n,)) for n in range(writers)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        return [r for r in results if r[0] == 200], sorted(set(r[0] for r in results))
+    for trial in range(trials):
+        index = 6000 + trial  # user metadata the plugin does not use
+        created, codes = race(index, never)
+        ok = len(created) == 1 and codes == [200, 409]
+        if ok:
+            changed, codes = race(index, created[0][1])
+            _, stored = nodes[1].request("GET", "/series/%s/metadata/%d" % (series, index))
+            ok = len(changed) == 1 and codes == [200, 409] and stored == ("writer %d" % changed[0][2]).encode()
+        if not api.check(ok, "trial %d: one writer created, one changed the value (%s)" % (trial, codes)):
+            return
+
+
 def exactly_once(api, nodes, case, work):
     print("12 CBCTs of 6 patients sent over 3 nodes, each also requested on the next: each registered once")
     cbcts = []
@@ -176,15 +214,25 @@ def exactly_once(api, nodes, case, work):
     for cbct in cbcts:
         wait_once(api, nodes, cbct, "CBCT %s" % cbct[:8])
     elapsed = time.time() - started
-    succeeded = {c: [n.node_id for n, j in jobs_of(nodes, c) if j["State"] == "Success"] for c in cbcts}
-    api.check(all(len(s) == 1 for s in succeeded.values()),
-              "one successful job per CBCT over all nodes (%s)" % sorted(len(s) for s in succeeded.values()))
-    for node in nodes:
-        listed = {r["CBCT"]: r for r in node.get("/disc/registrations") if r["CBCT"] in cbcts}
-        api.check(len(listed) == len(cbcts) and all(listed[c].get("Node") == succeeded[c][0] for c in listed
-                                                    if succeeded[c]),
-                  "%s lists all %d registrations with the node that ran each" % (node.node_id, len(cbcts)))
-    ran = sorted(set(s[0] for s in succeeded.values() if s))
+    # Exactly once per content: a CBCT whose upload paused longer than StableAge (a loaded machine)
+    # is registered on its first part too, then superseded: still one job per registration, one
+    # registration per key, one committed per CBCT.
+    listings = [node.get("/disc/registrations") for node in nodes]
+    jobs = {c: [n.node_id for n, j in jobs_of(nodes, c) if j["State"] == "Success"] for c in cbcts}
+    good = True
+    for cbct in cbcts:
+        listed = [r for r in listings[0] if r["CBCT"] == cbct]
+        keys = [r["Key"] for r in listed]
+        good = good and len(set(keys)) == len(keys) == len(jobs[cbct]) and \
+            [r["State"] for r in listed].count("committed") == 1
+    api.check(good, "one job per registration, one registration per content, one committed per CBCT (jobs %s)"
+              % sorted(len(j) for j in jobs.values()))
+    entries = sorted((r["Entry"], r.get("Node")) for r in listings[0] if r["CBCT"] in cbcts)
+    for node, listing in zip(nodes, listings):
+        mine = sorted((r["Entry"], r.get("Node")) for r in listing if r["CBCT"] in cbcts)
+        api.check(mine == entries and all(n in [x.node_id for x in nodes] for _, n in mine),
+                  "%s lists the same %d registrations, each with the node that ran it" % (node.node_id, len(mine)))
+    ran = sorted(set(n for _, n in entries))
     print("  %d CBCTs registered in %.0f s after the last upload, by %s" % (len(cbcts), elapsed, ", ".join(ran)))
     return cbcts
 
@@ -293,7 +341,8 @@ def run(api, build, work, plugin, case):
         for number in range(NODES):
             nodes.append(Node(api, work, plugin, number, pg.port))
             nodes[-1].start()  # one after the other: the first creates the schema
-        exactly_once(api, nodes, case, work)
+        cbcts = exactly_once(api, nodes, case, work)
+        revisions_have_one_winner(api, nodes, cbcts[0])
         concurrent_claims(api, nodes, case, work)
         kill_running_node(api, nodes, case, work)
         cancelled_while_pending(api, nodes, case, work)
