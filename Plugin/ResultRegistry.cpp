@@ -381,6 +381,7 @@ namespace disc
       {
         TakeLease(entries[decision.index], settings_, now);
         claim = Claim{true, true, entries[decision.index]};
+        liveSince_.emplace(claim.entry.id, lastChange_);
         return true;
       }
       for (RegistrationEntry& stale : entries)
@@ -407,6 +408,7 @@ namespace disc
       TakeLease(entry, settings_, now);
       entries.push_back(entry);
       claim = Claim{true, false, entry};
+      liveSince_.emplace(entry.id, lastChange_);
       return true;
     });
     return claim;
@@ -462,6 +464,7 @@ namespace disc
         {
           TakeLease(entry, settings_, now);
           taken = entry;
+          liveSince_.emplace(entry.id, lastChange_);
         }
       }
       return taken.has_value();
@@ -696,7 +699,23 @@ namespace disc
     }
     Json::Value index(Json::objectValue);
     index["Version"] = kIndexVersion;
-    index["Last"] = static_cast<Json::Int64>(lastChange_);
+    // Not beyond where this node's running claims began: after a crash, the start then scans the
+    // series their jobs uploaded (the pending marks of an interrupted commit).
+    int64_t saved = lastChange_;
+    for (auto since = liveSince_.begin(); since != liveSince_.end();)
+    {
+      const RegistrationEntry* entry = FindLocked(since->first);
+      if (entry == nullptr || !entry->IsLive() || entry->node != settings_.node)
+      {
+        since = liveSince_.erase(since);
+      }
+      else
+      {
+        saved = std::min(saved, since->second);
+        ++since;
+      }
+    }
+    index["Last"] = static_cast<Json::Int64>(saved);
     index["CBCTs"] = Json::Value(Json::arrayValue);
     for (const auto& [cbct, entries] : byCbct_)
     {

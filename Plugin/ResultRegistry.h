@@ -98,7 +98,8 @@ namespace disc
     // False (and empty) when `index` is not one this registry wrote.
     bool Load(const std::string& index);
     // The last change of Orthanc's log that the cache has followed (0: none); saves the index
-    // when it or the set of CBCTs changed.
+    // when it or the set of CBCTs changed. The index keeps the position where this node's oldest
+    // running claim began, if earlier, so that a start after a crash scans what its job uploaded.
     int64_t LastChange() const;
     void SetLastChange(int64_t sequence);
     // Re-reads a series' entries into the cache (written by another node); true when it has some.
@@ -201,5 +202,6 @@ namespace disc
     bool indexUnsaved_ = false;
     uint64_t lastSequence_ = 0;
     int64_t lastChange_ = 0;
+    std::map<std::string, int64_t> liveSince_;  // this node's claims: the last change when each began
   };
 }

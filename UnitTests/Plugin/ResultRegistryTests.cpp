@@ -174,11 +174,11 @@ namespace disc
     const std::string running = registry.ClaimRegistration(Request("ct", "cbct2", 7)).entry.id;
     EXPECT_NE(std::string::npos, store.Metadata("cbct", kCbctRegistrationsMetadata).find(done));
     EXPECT_NE(std::string::npos, store.Metadata("cbct2", kCbctRegistrationsMetadata).find(running));
-    registry.SetLastChange(12);  // the index is saved with the change log's position
+    registry.SetLastChange(12);  // the index is saved with the change log's position...
 
     ResultRegistry restored(&store, nullptr);
     ASSERT_TRUE(restored.Load(index));
-    EXPECT_EQ(12, restored.LastChange());
+    EXPECT_EQ(0, restored.LastChange());  // ...but not beyond where the running claim began
     EXPECT_EQ(1u, restored.Size());
     ASSERT_EQ(1u, restored.Live().size());
     EXPECT_EQ(running, restored.Live()[0].id);
@@ -247,5 +247,24 @@ namespace disc
     Json::Value broken = EntryToJson(entry);
     broken["State"] = "unknown";
     EXPECT_FALSE(EntryFromJson(back, broken));
+  }
+
+  TEST(ResultRegistry, TheSavedPositionWaitsForThisNodesRunningClaims)
+  {
+    FakeResultStore store;
+    store.AddSeries("cbct", "1.2.cbct");
+    std::string index;
+    ResultRegistry registry(&store, [&](const std::string& text) { index = text; });
+    registry.SetLastChange(5);
+    const std::string id = registry.ClaimRegistration(Request("ct", "cbct", 7)).entry.id;
+    registry.SetLastChange(9);
+    ResultRegistry restored(&store, nullptr);
+    ASSERT_TRUE(restored.Load(index));
+    EXPECT_EQ(5, restored.LastChange());  // a start after a crash looks at what the job uploaded
+    ASSERT_TRUE(registry.BeginCommit(id, {"uid"}));
+    ASSERT_TRUE(registry.Commit(id, Record("out", "20240101T000000")));
+    registry.SetLastChange(10);
+    ASSERT_TRUE(restored.Load(index));
+    EXPECT_EQ(10, restored.LastChange());
   }
 }
