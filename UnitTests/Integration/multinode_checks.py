@@ -217,6 +217,15 @@ def exactly_once(api, nodes, case, work):
     # Exactly once per content: a CBCT whose upload paused longer than StableAge (a loaded machine)
     # is registered on its first part too, then superseded: still one job per registration, one
     # registration per key, one committed per CBCT.
+    # The other nodes see a registration once they have read the change log (about a second).
+    def same_everywhere():
+        found = [sorted((r["Entry"], r.get("Node")) for r in n.get("/disc/registrations") if r["CBCT"] in cbcts)
+                 for n in nodes]
+        return found if all(f == found[0] for f in found) else None
+    try:
+        api.wait_for(same_everywhere, 30, "every node to list the same registrations")
+    except RuntimeError as error:
+        api.check(False, str(error))
     listings = [node.get("/disc/registrations") for node in nodes]
     jobs = {c: [n.node_id for n, j in jobs_of(nodes, c) if j["State"] == "Success"] for c in cbcts}
     good = True
