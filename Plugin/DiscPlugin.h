@@ -4,10 +4,16 @@
 // the automatic trigger, and job submission, exactly once per content key. REST handlers and
 // the change callback reach it via GetPlugin().
 //
-// At start-up (OrthancStarted) a background thread loads the registry, removes the debris of
-// interrupted commits, resubmits the registrations that were queued or running when Orthanc
-// stopped (the durable queue is the registry itself) and hands the CBCTs that were stored but
-// never registered to the automatic trigger; the trigger starts after it.
+// At start-up (OrthancStarted) a background thread loads the registry, reads Orthanc's change
+// log since this node last did, removes the debris of interrupted commits, resubmits this
+// node's registrations that were queued or running when Orthanc stopped (the durable queue is
+// the registry itself) and hands the CBCTs that were stored but never registered to the
+// automatic trigger; the trigger starts after it.
+//
+// Several nodes on one index: then, every second, the same thread follows the change log (the
+// registrations other nodes write, deletions, CBCTs other nodes received), renews the leases of this node's registrations
+// (and cancels those whose Orthanc job ended without a word: cancelled while still pending),
+// and takes over the registrations whose node's lease ran out. A single node runs the same.
 #include "AutoTrigger.h"
 #include "BackgroundTasks.h"
 #include "Configuration.h"
@@ -23,6 +29,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -80,6 +87,12 @@ namespace disc
     bool IsActiveJob(const std::string& jobId);
     void Recover();
     void Resume(const RegistrationEntry& entry);
+    // Reads the change log since the registry's last change; `newSeries` (when not null)
+    // receives the series created meanwhile. False when the log no longer reaches back there.
+    bool FollowChanges(std::vector<std::string>* newSeries);
+    void OfferStableSeries(const std::string& seriesId);
+    void KeepClaims();
+    void TakeOver(const RegistrationEntry& expired);
     void SaveRegistryChanges();
     void WaitUntilRecovered();
     void MarkRecovered();
@@ -94,6 +107,8 @@ namespace disc
     std::mutex recoveredMutex_;
     std::condition_variable recoveredChanged_;
     bool recovered_ = false;
+    std::mutex stableMutex_;
+    std::set<std::string> stableHere_;  // StableSeries this node's callback saw, until the change log shows them
     std::mutex outcomesMutex_;
     std::map<std::string, std::shared_ptr<JobOutcome>> outcomes_;  // by entry, for repeated synchronous requests
     SynchronousWaits waits_;

@@ -10,7 +10,9 @@
 // transfer to "ForwardTo" submitted as an Orthanc job, ResultForwarder.h) runs in Step, on
 // Orthanc's job thread: Orthanc delivers a cancel only between steps, so a job that commits is
 // never cancelled, and a cancelled (or paused) job discards what it uploaded and has sent
-// nothing anywhere. A failure discards it too.
+// nothing anywhere. A failure discards it too. A job whose claim another node took over (its
+// lease ran out, ClaimRules.h) stops, discards and leaves the entry alone; its commit would be
+// refused anyway.
 // Progress follows the stages (RunContext); content while running: CT, CBCT, Parameters, Stage;
 // on success the results, the metrics, the seconds of each stage ("Stages") and "Forward" when
 // "ForwardTo" is set (the transfer submitted and its job, or why it was not); on failure
@@ -89,6 +91,7 @@ namespace disc
 
     std::thread worker_;
     std::atomic<bool> cancel_{false};
+    std::atomic<bool> lost_{false};  // the claim went to another node: stop, discard, write nothing
     std::mutex mutex_;
     std::condition_variable changed_;
     State state_ = State::Idle;

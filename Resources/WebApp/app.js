@@ -325,7 +325,8 @@ function renderMetrics() {
   for (const stage of review.info.StageOrder.filter(name => name in stages)) {
     rows.push(metricRow("Seconds: " + stage, stages[stage].toFixed(2)));
   }
-  rows.push(metricRow("Seconds in all", fixed(record.Seconds, 1)), metricRow("Device", record.Device));
+  rows.push(metricRow("Seconds in all", fixed(record.Seconds, 1)), metricRow("Device", record.Device),
+    metricRow("Node", record.Node || "-"));
   control("metrics").tBodies[0].replaceChildren(...rows);
 }
 

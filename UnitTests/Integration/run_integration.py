@@ -12,7 +12,8 @@ against the truth), the REST API's answers and errors, cancellation, and that an
 fails with nothing written; outputs_checks.py checks what the outputs are worth downstream;
 fault_checks.py (its own Orthanc, 4 ports above, its peer 5 above) cancels and kills jobs in every
 stage and restarts; soak_checks.py (8 ports above) sends 20 CBCTs of 10 patients over two restarts;
-auth_checks.py (10 ports above, with authentication) checks that a review decision names its HTTP user.
+auth_checks.py (14 ports above, with authentication) checks that a review decision names its HTTP user.
+multinode_checks.py runs 3 nodes on one PostgreSQL index (ports 10 to 12 and 20 above).
 Python standard library only; outputs_checks.py runs reg_reader.py with Debian's python3 (pydicom).
 """
 
@@ -32,6 +33,7 @@ import urllib.request
 import auth_checks
 import fault_checks
 import inputs_checks
+import multinode_checks
 import outputs_checks
 import review_checks
 import soak_checks
@@ -436,7 +438,8 @@ def main():
     fault_checks.run(api, BUILD, work, plugin, case)
     soak_checks.run(api, BUILD, work, plugin)
     inputs_checks.run(api, case, work, plugin, HTTP_PORT + 6, DICOM_PORT + 6)
-    auth_checks.run(api, case, work, plugin, HTTP_PORT + 10, DICOM_PORT + 10)
+    auth_checks.run(api, case, work, plugin, HTTP_PORT + 14, DICOM_PORT + 14)
+    multinode_checks.run(api, BUILD, work, plugin, case)
 
     with open(log) as f:
         crashes = [l for l in f if re.search(r"Segmentation|terminate called|Aborted", l)]
