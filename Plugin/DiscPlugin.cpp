@@ -122,6 +122,14 @@ namespace disc
     return state == "Pending" || state == "Running" || state == "Paused" || state == "Retry";
   }
 
+  bool DiscPlugin::HasFailedJob(const std::string& jobId)
+  {
+    // A job Orthanc no longer knows was lost with a restart (the start-up resubmits its
+    // registration); only one it lists as failed was cancelled before its first step.
+    Json::Value job;
+    return !jobId.empty() && RestGetJsonIfExists(job, "/jobs/" + jobId) && job["State"].asString() == "Failure";
+  }
+
   void DiscPlugin::WaitUntilRecovered()
   {
     std::unique_lock<std::mutex> lock(recoveredMutex_);
@@ -352,13 +360,21 @@ namespace disc
 
   void DiscPlugin::KeepClaims()
   {
+    if (stopping_)
+    {
+      return;
+    }
     try
     {
       FollowChanges(nullptr);
       const int64_t now = static_cast<int64_t>(std::time(nullptr));
       for (const RegistrationEntry& entry : registry_.OwnLive())
       {
-        if (!IsActiveJob(entry.jobId))
+        if (stopping_)
+        {
+          return;
+        }
+        if (HasFailedJob(entry.jobId))
         {
           // Orthanc ended the job without a step or a stop (cancelled while pending): the
           // registry must know, or a restart would run it again.
@@ -488,6 +504,7 @@ namespace disc
 
   void DiscPlugin::OnOrthancStopped()
   {
+    stopping_ = true;
     waits_.Stop(kAnswerWait);  // before Orthanc's HTTP server stops: its waiters answer now
     forwards_.Stop();
     // Joined elsewhere: Orthanc holds its change-callback lock while it calls us, and submitting

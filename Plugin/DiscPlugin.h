@@ -31,6 +31,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <atomic>
 #include <thread>
 
 namespace disc
@@ -92,6 +93,7 @@ namespace disc
     bool FollowChanges(std::vector<std::string>* newSeries);
     void OfferStableSeries(const std::string& seriesId);
     void KeepClaims();
+    static bool HasFailedJob(const std::string& jobId);
     void TakeOver(const RegistrationEntry& expired);
     void SaveRegistryChanges();
     void WaitUntilRecovered();
@@ -113,6 +115,9 @@ namespace disc
     std::map<std::string, std::shared_ptr<JobOutcome>> outcomes_;  // by entry, for repeated synchronous requests
     SynchronousWaits waits_;
     std::thread stopper_;  // stops the trigger and the recovery once Orthanc stops (OnOrthancStopped)
+    // Raised when Orthanc stops: its jobs end then without a word to the registry, and the claims'
+    // upkeep must not take that for a cancel (the next start resubmits them).
+    std::atomic<bool> stopping_{false};
   };
 
   void CreatePlugin(Configuration config);
