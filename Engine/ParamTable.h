@@ -86,6 +86,10 @@ namespace disc
                    "Gaussian sigma of the CT before the forces and the correction, mm, to meet the CBCT's "
                    "resolution (0: the CT as it is)"},
           p.ctBlurMm, Range::Between(0, 10));
+    visit(ParamKey{"FovMargin", "--fov-margin", "MM",
+                   "band inside the edge of the CBCT's field of view (and of the CT's coverage) without force or "
+                   "correction, mm (0: force up to the edge)"},
+          p.fovMarginMm, Range::Between(0, 100));
     visit(ParamKey{"Rigid.Enabled", "--no-rigid", nullptr, "rigid pre-alignment (VersorRigid3D, Mattes MI, multi-level)"},
           p.rigid.enabled, Range::Any());
     visit(ParamKey{"Rigid.Levels", "--rigid-levels", "N", "rigid resolution levels"}, p.rigid.levels,

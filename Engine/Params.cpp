@@ -57,6 +57,7 @@ namespace disc
     p.intensityDifferenceThreshold = 0.0;
     p.hu0Floor = 0.0;
     p.ctBlurMm = 0.0;
+    p.fovMarginMm = 0.0;
     return p;
   }
 

@@ -105,6 +105,12 @@ namespace disc
     // (pipeline/ResolutionMatch.h): the planning CT is sharper than an FDK CBCT. 0 = off.
     double ctBlurMm = 0.0;
 
+    // Band (mm, in-plane and along the slices) inside the edge of the valid region where the
+    // deformable stage has no force and no correction: truncation bands and shading at a
+    // CBCT's field-of-view edge push the field one way where the body crosses the edge and
+    // the field slides as a whole (pipeline/RegisterCase.cpp). 0 = the whole valid region.
+    double fovMarginMm = 0.0;
+
     RigidParams rigid;
     PlausibilityParams plausibility;
 

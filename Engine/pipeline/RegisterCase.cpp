@@ -168,6 +168,50 @@ namespace disc
       return valid;
     }
 
+    // The valid voxels farther than `marginMm` from the edge of the valid region (FovMargin): the
+    // deformable stage's force and correction region. The whole valid region when the band
+    // would leave less than kMinimumRigidShare of it.
+    Mask ForceRegion(const Mask& valid, double marginMm, const RunContext& context)
+    {
+      if (marginMm <= 0)
+      {
+        return valid;
+      }
+      std::array<int, 3> radius{};
+      for (int a = 0; a < 3; a++)
+      {
+        radius[a] = static_cast<int>(std::lround(marginMm / valid.geometry.spacing[a]));
+      }
+      // The grid's faces are edges of the field of view too (a CBCT's end slices are its worst).
+      Mask framed = valid;
+      const auto& n = valid.geometry.size;
+      for (int k = 0; k < n[2]; k++)
+      {
+        for (int j = 0; j < n[1]; j++)
+        {
+          for (int i = 0; i < n[0]; i++)
+          {
+            if (i == 0 || j == 0 || k == 0 || i == n[0] - 1 || j == n[1] - 1 || k == n[2] - 1)
+            {
+              framed.voxels[valid.geometry.Index(i, j, k)] = 0;
+            }
+          }
+        }
+      }
+      Mask inner = ErodeBox(framed, radius);
+      const size_t kept = CountSet(inner), all = CountSet(valid);
+      if (kept < kMinimumRigidShare * all)
+      {
+        context.Log(LogLevel::Warning, "FovMargin " + Mm(marginMm) +
+                                         " leaves too little of the field of view: the force reaches its edge");
+        return valid;
+      }
+      std::ostringstream line;
+      line << "FovMargin " << Mm(marginMm) << ": the force acts on " << 100.0 * kept / all << "% of the valid voxels";
+      context.Log(LogLevel::Info, line.str());
+      return inner;
+    }
+
     // The deformable stage runs on the bounding box of the valid voxels only (a CBCT's field of
     // view may fill a small part of its grid); outside it there is no force and no correction.
     RegistrationResult RegisterDeformably(const Image& cbct, const Image& moving, const Mask& valid,
@@ -260,7 +304,8 @@ namespace disc
 
     context.Report(Stage::Deformable, 0, input.params.levels - 1, 0);
     step = Clock::now();
-    result.registration = RegisterDeformably(cbct, moving, result.valid, input, context);
+    const Mask forceRegion = ForceRegion(result.valid, input.params.fovMarginMm, context);
+    result.registration = RegisterDeformably(cbct, moving, forceRegion, input, context);
     const float outside = *std::min_element(ct.voxels.begin(), ct.voxels.end());
     result.deformedCt = ResampleThroughField(ct, result.CompositeField(), outside);
     result.seconds.Add(Stage::Deformable, SecondsSince(step));
