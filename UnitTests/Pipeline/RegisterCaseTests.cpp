@@ -174,6 +174,49 @@ namespace disc
     }
   }
 
+  TEST(RegisterCase, FovMarginKeepsTheForceAndTheCorrectionOffTheBand)
+  {
+    const Case c = MakeCase();
+    RegistrationParams params = TestParams();
+    params.rigid.enabled = false;
+    params.maxIterationsPerLevel = 2;
+    params.fovMarginMm = 10;  // 4 voxels of 2.5 mm
+    const CaseResult result = Register(c, params, RunContext());
+    const Geometry& g = c.cbct.geometry;
+    const int r = 4;
+    size_t band = 0, corrected = 0;
+    for (int k = 0; k < 40; k++)
+      for (int j = 0; j < 40; j++)
+        for (int i = 0; i < 40; i++)
+        {
+          const size_t n = g.Index(i, j, k);
+          if (!result.valid.voxels[n])
+          {
+            continue;
+          }
+          bool nearEdge = i < r || j < r || k < r || i >= 40 - r || j >= 40 - r || k >= 40 - r;
+          for (int dk = -r; dk <= r && !nearEdge; dk++)
+            for (int dj = -r; dj <= r && !nearEdge; dj++)
+              for (int di = -r; di <= r && !nearEdge; di++)
+              {
+                nearEdge = !result.valid.voxels[g.Index(i + di, j + dj, k + dk)];
+              }
+          if (nearEdge)
+          {
+            band++;
+            ASSERT_EQ(result.registration.a.voxels[n], 1.0f) << i << "," << j << "," << k;
+            ASSERT_EQ(result.registration.b.voxels[n], 0.0f);
+            ASSERT_EQ(result.registration.correctedFixed.voxels[n], c.cbct.voxels[n]);
+          }
+          else
+          {
+            corrected += result.registration.a.voxels[n] != 1.0f ? 1 : 0;
+          }
+        }
+    EXPECT_GT(band, 5000u);
+    EXPECT_GT(corrected, 1000u);
+  }
+
   TEST(RegisterCase, RefusesImagesThatDoNotOverlap)
   {
     Case c = MakeCase();
