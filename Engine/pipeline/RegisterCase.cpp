@@ -213,15 +213,17 @@ namespace disc
     }
 
     // The deformable stage runs on the bounding box of the valid voxels only (a CBCT's field of
-    // view may fill a small part of its grid); outside it there is no force and no correction.
+    // view may fill a small part of its grid); outside it there is no force and no correction,
+    // and inside it none beyond `forceRegion` (the field reaches the band by the smoothing).
     RegistrationResult RegisterDeformably(const Image& cbct, const Image& moving, const Mask& valid,
-                                          const CaseInput& input, const RunContext& context)
+                                          const Mask& forceRegion, const CaseInput& input,
+                                          const RunContext& context)
     {
       auto backend = CreateBackend(input.params.device, context.GetLogSink());
       const IndexBox box = Grown(BoundingBox(valid), kDeformableMargin, cbct.geometry);
       const Image boxFixed = Crop(cbct, box);
       const Image boxMoving = Crop(moving, box);
-      const Mask boxValid = Crop(valid, box);
+      const Mask boxValid = Crop(forceRegion, box);
       RegistrationInputs inputs;
       inputs.fixed = &boxFixed;
       inputs.moving = &boxMoving;
@@ -305,7 +307,7 @@ namespace disc
     context.Report(Stage::Deformable, 0, input.params.levels - 1, 0);
     step = Clock::now();
     const Mask forceRegion = ForceRegion(result.valid, input.params.fovMarginMm, context);
-    result.registration = RegisterDeformably(cbct, moving, forceRegion, input, context);
+    result.registration = RegisterDeformably(cbct, moving, result.valid, forceRegion, input, context);
     const float outside = *std::min_element(ct.voxels.begin(), ct.voxels.end());
     result.deformedCt = ResampleThroughField(ct, result.CompositeField(), outside);
     result.seconds.Add(Stage::Deformable, SecondsSince(step));
