@@ -109,7 +109,10 @@ namespace disc
     // deformable stage has no force and no correction: truncation bands and shading at a
     // CBCT's field-of-view edge push the field one way where the body crosses the edge and
     // the field slides as a whole (pipeline/RegisterCase.cpp). 0 = the whole valid region.
-    double fovMarginMm = 0.0;
+    // 10: on a real pelvic CT as the anatomy the field drifted to 28 mm mean error without it
+    // (small case) and stays at 2 mm with it; better on every case measured
+    // (TestBed/results/2026-12-18-fov-margin).
+    double fovMarginMm = 10.0;
 
     RigidParams rigid;
     PlausibilityParams plausibility;

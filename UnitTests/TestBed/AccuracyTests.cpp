@@ -1,6 +1,6 @@
 // Accuracy floor of the whole CT-CBCT pipeline (ITK rigid stage, then DISC on the CPU) on a small
 // physics-simulated case with known truth. The bounds are the values disc-report measured on this
-// case (TestBed/results/README.md, 2026-12-17) with a margin: a change that makes the
+// case (TestBed/results/2026-12-18-fov-margin) with a margin: a change that makes the
 // field worse than that fails here before it reaches a paper-size report.
 #include "FieldMetrics.h"
 #include "RegisterCase.h"
@@ -23,12 +23,14 @@ namespace
     return c;
   }
 
-  // Measured on 2026-12-17 (disc-report --case on this case, engine defaults, CPU); the engine is
-  // not bit-reproducible, hence the margins. The identity bound guards against a worse drift; the
-  // goal of issue 14 (< 0.3 mm) is far below today's value.
-  const double kMeasuredMeanMm = 4.34, kMeanBoundMm = 5.0;
-  const double kMeasuredP95Mm = 8.03, kP95BoundMm = 9.5;
-  const double kMeasuredIdentityMm = 4.94, kIdentityBoundMm = 5.7;
+  // Measured on 2026-12-18 with FovMargin 10 (disc-report --size small --seeds 1, engine defaults,
+  // CPU; TestBed/results/2026-12-18-fov-margin, small-m10); the engine is not bit-reproducible,
+  // hence the margins. Without FovMargin this case measured 4.16 / 7.86 mm and moved 4.89 mm on
+  // the identity. The identity bound guards against the drift; the goal of issue 14 (< 0.3 mm) is
+  // below today's value.
+  const double kMeasuredMeanMm = 3.59, kMeanBoundMm = 4.1;
+  const double kMeasuredP95Mm = 6.07, kP95BoundMm = 7.2;
+  const double kMeasuredIdentityMm = 1.63, kIdentityBoundMm = 2.2;
 
   // The field alone, DISC on the CPU, from `ct` to the case's CBCT.
   CaseResult RegisterOnCpu(const SyntheticCase& c, const Image& ct)

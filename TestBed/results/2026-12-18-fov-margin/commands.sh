@@ -13,6 +13,7 @@ $B/disc-simulate/disc-simulate --out $R/small-pelvic-seed3 --size small --seed 3
   --no-dicom --threads 2 --quiet
 $B/disc-simulate/disc-simulate --out $R/small-pancreas-seed4 --size small --seed 4 \
   --ct $S/pancreas-ct-cbct-001/planning-ct --flexion 0 --no-dicom --threads 2 --quiet
+# First version (commits 3a96177..18f2296: the deformable stage cropped to the force region's box).
 # Paper size, every peer, FovMargin 20 mm (paper-size/). Before: 2026-12-18-peers/paper-size (the
 # same command without --fov-margin, FovMargin did not exist: the force reached the edge).
 $B/disc-report/disc-report --out $R/P-paper-fovmargin20 --case $R/phantom-seed1 --case $R/pelvic-seed3 --identity off \
@@ -25,6 +26,16 @@ for m in 0 10 20; do
   $B/disc-report/disc-report --out $R/S-small-m$m --size small --seeds 1,2 --case $R/small-pelvic-seed3 \
     --case $R/small-pancreas-seed4 --peers none --identity on --threads 2 --fov-margin $m
 done
+# The committed version (the valid region's box; commit dad8503): paper size FovMargin 10, and the
+# small cases with FovMargin 10 and 20 (paper-size-m10-fullbox/, small-m10-fullbox/, small-m20-fullbox/).
+$B/disc-report/disc-report --out $R/P2-paper-fovmargin10 --case $R/phantom-seed1 --case $R/pelvic-seed3 --peers none \
+  --identity off --threads 2 --fov-margin 10
+for m in 10 20; do
+  $B/disc-report/disc-report --out $R/S2-small-m$m --size small --seeds 1,2 --case $R/small-pelvic-seed3 \
+    --case $R/small-pancreas-seed4 --peers none --identity on --threads 2 --fov-margin $m
+done
 # The tables of README.md.
 /usr/bin/python3 Resources/Scripts/report-summary.py "paper, FovMargin 20=$R/P-paper-fovmargin20" \
-  "small, FovMargin 0=$R/S-small-m0" "small, FovMargin 10=$R/S-small-m10" "small, FovMargin 20=$R/S-small-m20"
+  "small, FovMargin 0=$R/S-small-m0" "small, FovMargin 10=$R/S-small-m10" "small, FovMargin 20=$R/S-small-m20" \
+  "paper, FovMargin 10, full box=$R/P2-paper-fovmargin10" "small, FovMargin 10, full box=$R/S2-small-m10" \
+  "small, FovMargin 20, full box=$R/S2-small-m20"
