@@ -34,6 +34,13 @@ for m in 10 20; do
   $B/disc-report/disc-report --out $R/S2-small-m$m --size small --seeds 1,2 --case $R/small-pelvic-seed3 \
     --case $R/small-pancreas-seed4 --peers none --identity on --threads 2 --fov-margin $m
 done
+# After the default change: the pancreas-anatomy paper-size case, every peer, defaults
+# (paper-pancreas-default/), and the same with FovMargin 0, DISC and demons (paper-pancreas-m0/).
+$B/disc-simulate/disc-simulate --out $R/pancreas-seed4 --seed 4 --ct $S/pancreas-ct-cbct-001/planning-ct --flexion 0 \
+  --no-dicom --threads 2 --quiet
+$B/disc-report/disc-report --out $R/Q-pancreas-m10 --case $R/pancreas-seed4 --identity off --threads 2
+$B/disc-report/disc-report --out $R/Q-pancreas-m0 --case $R/pancreas-seed4 --peers none --identity off --threads 2 \
+  --fov-margin 0
 # The tables of README.md.
 /usr/bin/python3 Resources/Scripts/report-summary.py "paper, FovMargin 20=$R/P-paper-fovmargin20" \
   "small, FovMargin 0=$R/S-small-m0" "small, FovMargin 10=$R/S-small-m10" "small, FovMargin 20=$R/S-small-m20" \
