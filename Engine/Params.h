@@ -105,6 +105,15 @@ namespace disc
     // (pipeline/ResolutionMatch.h): the planning CT is sharper than an FDK CBCT. 0 = off.
     double ctBlurMm = 0.0;
 
+    // Band (mm, in-plane and along the slices) inside the edge of the valid region where the
+    // deformable stage has no force and no correction: truncation bands and shading at a
+    // CBCT's field-of-view edge push the field one way where the body crosses the edge and
+    // the field slides as a whole (pipeline/RegisterCase.cpp). 0 = the whole valid region.
+    // 10: on a real pelvic CT as the anatomy the field drifted to 28 mm mean error without it
+    // (small case) and stays at 2 mm with it; better on every case measured
+    // (TestBed/results/2026-12-18-fov-margin).
+    double fovMarginMm = 10.0;
+
     RigidParams rigid;
     PlausibilityParams plausibility;
 
