@@ -436,9 +436,12 @@ namespace disc
         LogWarning("the stored index of registrations is unreadable or of an older version; starting an empty one");
       }
       // Incremental when this node has read the log before and the log reaches back there;
-      // else (first start, log cleared) every series is looked at once.
+      // else (first start, log cleared) every series is looked at once. With the automation on,
+      // always every series: the log's position passes the CBCTs still waiting in the trigger
+      // (StableAge) when Orthanc stops, and a start from it would never offer them again.
       std::vector<std::string> newSeries;
-      const bool incremental = FollowChanges(&newSeries) && loaded && registry_.LastChange() > 0;
+      const bool reaches = FollowChanges(&newSeries);
+      const bool incremental = reaches && loaded && registry_.LastChange() > 0 && !config_.automaticProcessing;
       LogWarning("start-up: node " + config_.nodeId + ", " +
                  (incremental ? std::to_string(newSeries.size()) + " series new since the last start"
                               : std::string("looking at every series once")));

@@ -299,7 +299,7 @@ def kill_running_node(api, nodes, case, work):
     time.sleep(LEASE_SECONDS + 2)  # time for a wrong resubmission to show
     api.check(victim.jobs_of(cbct) == [] and len(victim.registrations(cbct)) == 1,
               "%s, restarted, does not run it again and lists it" % victim.node_id)
-    fault_checks.check_store(api, victim, type("Sent", (), {"sources": SOURCES, "peer": None}), "after the kill")
+    fault_checks.check_store(api, victim, type("Sent", (), {"sources": SOURCES, "peer": None, "outputs": {}}), "after the kill")
 
 
 def cancelled_while_pending(api, nodes, case, work):

@@ -74,14 +74,12 @@ def in_deformable_stage(server):
 
 
 def wait_for_progress(api, server, committed, what):
-    """Waits until two more registrations committed and a job is in its deformable stage; the
-    count of jobs left."""
+    """Waits until two more registrations committed and a job is in its deformable stage."""
     try:
         api.wait_for(lambda: len(server.get("/disc/registrations")) >= committed + 2 and in_deformable_stage(server),
                      BATCH_TIMEOUT, what)
     except RuntimeError as error:
         api.check(False, str(error))
-    return active_jobs(server)
 
 
 def resubmitted(server):
@@ -123,12 +121,19 @@ def run(api, build, work, plugin):
             if sig is None:
                 break
             name = "kill -9" if sig == signal.SIGKILL else "SIGTERM"
-            running = wait_for_progress(api, server, committed, "batch %d's first registrations" % (n + 1))
+            wait_for_progress(api, server, committed, "batch %d's first registrations" % (n + 1))
+            before = len(server.get("/disc/registrations"))
+            running = active_jobs(server)  # after `before`: a job ending in between counts as finished
             code = server.restart(sig)
             api.wait_for(lambda: resubmitted(server) is not None, 60, "the start-up recovery")
-            api.check(running > 0 and resubmitted(server) >= 1,
-                      "soak: %s while %d job(s) ran or waited: %d registration(s) committed, %d resubmitted at the "
-                      "start" % (name, running, len(server.get("/disc/registrations")), resubmitted(server)))
+            after = len(server.get("/disc/registrations"))
+            # kill -9 ends every job where it is; a SIGTERM lets Orthanc finish the running step
+            # (a whole registration) first, so its jobs are either committed by then or resubmitted.
+            finished = 0 if sig == signal.SIGKILL else after - before
+            api.check(running > 0 and resubmitted(server) >= 1 if sig == signal.SIGKILL
+                      else running > 0 and finished + resubmitted(server) >= running,
+                      "soak: %s while %d job(s) ran or waited: %d registration(s) committed, %d finished during "
+                      "the stop, %d resubmitted at the start" % (name, running, after, finished, resubmitted(server)))
             if sig == signal.SIGTERM:
                 api.check(code == 0, "soak: Orthanc stopped cleanly on SIGTERM (exit code %s)" % code)
         try:
