@@ -8,6 +8,8 @@
 # each on CUDA twice (the first run pays the CUDA context) and the small case once on the CPU.
 #
 #   run-gpu-end-to-end.sh ARCHIVE OUT [disc-register options...]
+# SIMULATE_ARGS (e.g. "--model analytic", quicker) go to disc-simulate; REPEAT (default 2) is the
+# number of CUDA runs of each case; SKIP_CPU=1 leaves the CPU run out.
 # OUT receives e2e.txt (the table) and summaries.tar.gz (the summary.json of every run).
 set -uo pipefail
 archive="$1" out="$2"
@@ -21,9 +23,9 @@ report="$out/e2e.txt"
 { nvidia-smi --query-gpu=name,driver_version --format=csv,noheader; nproc; } > "$report" 2>&1
 
 start=$SECONDS
-"$work/disc-simulate" --out "$work/sim256" --ct "$work/data/planning-ct" --quiet >> "$report" 2>&1
+"$work/disc-simulate" --out "$work/sim256" --ct "$work/data/planning-ct" --quiet ${SIMULATE_ARGS:-} >> "$report" 2>&1
 status=$?
-echo "disc-simulate (physics, 256x256x68): $((SECONDS - start)) s, exit status $status" >> "$report"
+echo "disc-simulate ${SIMULATE_ARGS:-(physics)}, 256x256x68: $((SECONDS - start)) s, exit status $status" >> "$report"
 
 extra=("$@")
 run() {  # name device ct cbct rtstruct
@@ -49,10 +51,10 @@ PY
 }
 p="$work/data"
 rs="$(ls "$p"/rtstruct-planning-ct/*.dcm | head -1)"
-for n in 1 2; do
+for n in $(seq "${REPEAT:-2}"); do
   run "sim256-cuda-$n" cuda "$work/sim256/dicom/ct" "$work/sim256/dicom/cbct" "$work/sim256/dicom/rtstruct/RS0000.dcm"
   run "pancreas512-cuda-$n" cuda "$p/planning-ct" "$p/cbct-cb07" "$rs"
 done
-run sim256-cpu cpu "$work/sim256/dicom/ct" "$work/sim256/dicom/cbct" "$work/sim256/dicom/rtstruct/RS0000.dcm"
+[ "${SKIP_CPU:-0}" = 1 ] || run sim256-cpu cpu "$work/sim256/dicom/ct" "$work/sim256/dicom/cbct" "$work/sim256/dicom/rtstruct/RS0000.dcm"
 tar -C "$work" -czf "$out/summaries.tar.gz" summaries
 cat "$report"
