@@ -3,6 +3,7 @@ add_library(disc_core STATIC
   Geometry.cpp
   RigidTransform.cpp
   IndexBox.cpp
+  InPlaneBlocks.cpp
   ImageStatistics.cpp
   MaskErosion.cpp
   Excerpt.cpp

@@ -24,7 +24,8 @@ namespace disc
     const std::chrono::seconds kAnswerWait(5);  // for the synchronous requests to answer at a stop
     const std::chrono::seconds kForwardPoll(1);
 
-    std::string TransferState(const std::string& jobId, std::string& error)
+    // An Orthanc job's State ("" when Orthanc does not know it) and its error text.
+    std::string JobState(const std::string& jobId, std::string& error)
     {
       Json::Value job;
       if (!RestGetJsonIfExists(job, "/jobs/" + jobId))
@@ -74,7 +75,7 @@ namespace disc
   DiscPlugin::DiscPlugin(Configuration config) :
     config_(std::move(config)),
     registry_(&store_, SaveRegistryIndex),
-    forwards_(TransferState,
+    forwards_(JobState,
               [this](const std::string& cbct, const std::string& reason) {
                 LogWarning(reason);
                 events_.Record("failed", cbct, reason);
@@ -113,12 +114,8 @@ namespace disc
     {
       return true;  // claimed a moment ago, its job is being submitted
     }
-    Json::Value job;
-    if (!RestGetJsonIfExists(job, "/jobs/" + jobId))
-    {
-      return false;
-    }
-    const std::string state = job["State"].asString();
+    std::string error;
+    const std::string state = JobState(jobId, error);
     return state == "Pending" || state == "Running" || state == "Paused" || state == "Retry";
   }
 
@@ -126,8 +123,8 @@ namespace disc
   {
     // A job Orthanc no longer knows was lost with a restart (the start-up resubmits its
     // registration); only one it lists as failed was cancelled before its first step.
-    Json::Value job;
-    return !jobId.empty() && RestGetJsonIfExists(job, "/jobs/" + jobId) && job["State"].asString() == "Failure";
+    std::string error;
+    return !jobId.empty() && JobState(jobId, error) == "Failure";
   }
 
   void DiscPlugin::WaitUntilRecovered()

@@ -4,6 +4,7 @@
 #include "RegisterCase.h"
 #include "DicomFiles.h"
 #include "Exception.h"
+#include "InPlaneBlocks.h"
 #include "ItkImageIo.h"
 #include "OverlapMetrics.h"
 #include "Pictures.h"
@@ -53,36 +54,6 @@ namespace disc
       return n;
     }
 
-    // Mean over factor x factor in-plane blocks; a block touching the padding is padding, so the
-    // field of view keeps its edge.
-    Image ShrinkInPlane(const Image& image, int factor, float padding)
-    {
-      const Geometry& g = image.geometry;
-      Geometry out = g;
-      out.size[0] = g.size[0] / factor;
-      out.size[1] = g.size[1] / factor;
-      out.spacing[0] *= factor;
-      out.spacing[1] *= factor;
-      out.origin = g.IndexToPoint({{0.5 * (factor - 1), 0.5 * (factor - 1), 0}});
-      Image shrunk(out);
-      for (int k = 0; k < out.size[2]; k++)
-        for (int j = 0; j < out.size[1]; j++)
-          for (int i = 0; i < out.size[0]; i++)
-          {
-            double sum = 0;
-            bool padded = false;
-            for (int b = 0; b < factor; b++)
-              for (int a = 0; a < factor; a++)
-              {
-                float v = image.At(i * factor + a, j * factor + b, k);
-                padded = padded || v == padding;
-                sum += v;
-              }
-            shrunk.At(i, j, k) = padded ? padding : static_cast<float>(sum / (factor * factor));
-          }
-      return shrunk;
-    }
-
     // The slice with the most valid voxels: the middle of the evaluable slab.
     int ValidSlice(const Mask& valid)
     {
@@ -126,8 +97,8 @@ namespace disc
     log(LogLevel::Info, "real case: reading " + folder);
     const Image ct = ReadImage((root / "planning-ct").string());
     const Image cbct = options.realShrink > 1
-                         ? ShrinkInPlane(ReadImage((root / "cbct-cb07").string()), options.realShrink,
-                                         static_cast<float>(options.caseOptions.paddingValue))
+                         ? InPlaneBlockMeans(ReadImage((root / "cbct-cb07").string()), options.realShrink,
+                                             static_cast<float>(options.caseOptions.paddingValue))
                          : ReadImage((root / "cbct-cb07").string());
     const StructureSet ctStructures = ReadOnlyRtStruct(root / "rtstruct-planning-ct");
     const StructureSet cbctStructures = ReadOnlyRtStruct(root / "rtstruct-cbct-cb07");

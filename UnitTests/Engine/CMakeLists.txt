@@ -9,6 +9,7 @@ add_executable(disc-engine-tests
   CpuFallbackTests.cpp
   RunContextTests.cpp
   ImageSimilarityTests.cpp
+  InPlaneBlocksTests.cpp
   SyntheticPair.cpp
 )
 target_include_directories(disc-engine-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

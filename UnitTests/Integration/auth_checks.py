@@ -11,27 +11,15 @@ import json
 import os
 import subprocess
 import urllib.error
-import urllib.request
 
 USER, PASSWORD = "physicist", "review-check-only"
 
 
-def request(base, method, path, body=None, user=USER, password=PASSWORD):
-    """(status, parsed JSON or raw bytes), with Basic credentials unless `user` is None."""
-    data = body if isinstance(body, (bytes, type(None))) else json.dumps(body).encode()
-    req = urllib.request.Request(base + path, data=data, method=method)
-    if user is not None:
-        token = base64.b64encode(("%s:%s" % (user, password)).encode()).decode()
-        req.add_header("Authorization", "Basic " + token)
-    try:
-        with urllib.request.urlopen(req, timeout=300) as answer:
-            status, payload = answer.status, answer.read()
-    except urllib.error.HTTPError as error:
-        status, payload = error.code, error.read()
-    try:
-        return status, json.loads(payload)
-    except ValueError:
-        return status, payload
+def request(api, base, method, path, body=None, user=USER, password=PASSWORD):
+    """run_integration's request, with Basic credentials unless `user` is None."""
+    token = base64.b64encode(("%s:%s" % (user, password)).encode()).decode()
+    headers = {} if user is None else {"Authorization": "Basic " + token}
+    return api.request(method, path, body, base=base, headers=headers)
 
 
 def write_configuration(work, plugin, http_port, dicom_port):
@@ -46,11 +34,11 @@ def write_configuration(work, plugin, http_port, dicom_port):
     return path
 
 
-def upload(base, folder):
+def upload(api, base, folder):
     ids = []
     for name in sorted(os.listdir(folder)):
         with open(os.path.join(folder, name), "rb") as f:
-            status, answer = request(base, "POST", "/instances", f.read())
+            status, answer = request(api, base, "POST", "/instances", f.read())
         if status != 200:
             raise RuntimeError("upload of %s failed: %s" % (name, answer))
         ids.append(answer)
@@ -70,38 +58,38 @@ def run(api, case, work, plugin, http_port, dicom_port):
             if process.poll() is not None:
                 raise RuntimeError("Orthanc exited with %d (see %s)" % (process.returncode, log_path))
             try:
-                return request(base, "GET", "/system")[0] == 200
+                return request(api, base, "GET", "/system")[0] == 200
             except (urllib.error.URLError, ConnectionError):
                 return False
         api.wait_for(up, 60, "the authenticating Orthanc to start")
-        status, _ = request(base, "GET", "/disc/review", user=None)
+        status, _ = request(api, base, "GET", "/disc/review", user=None)
         api.check(status == 401, "without credentials the review list answers 401 (%d)" % status)
-        status, _ = request(base, "GET", "/disc/review", password="wrong")
+        status, _ = request(api, base, "GET", "/disc/review", password="wrong")
         api.check(status == 401, "with a wrong password it answers 401 (%d)" % status)
 
-        ct, cbct = upload(base, os.path.join(case, "ct")), upload(base, os.path.join(case, "cbct"))
-        status, answer = request(base, "POST", "/disc/register", {"CT": ct, "CBCT": cbct, "RTSTRUCT": None,
+        ct, cbct = upload(api, base, os.path.join(case, "ct")), upload(api, base, os.path.join(case, "cbct"))
+        status, answer = request(api, base, "POST", "/disc/register", {"CT": ct, "CBCT": cbct, "RTSTRUCT": None,
                                                                   "Parameters": api.FAST_PARAMETERS})
         if not api.check(status == 200 and "ID" in answer, "a registration starts as %s (%s)" % (USER, answer)):
             return
 
         def finished():
-            job = request(base, "GET", "/jobs/" + answer["ID"])[1]
+            job = request(api, base, "GET", "/jobs/" + answer["ID"])[1]
             return job if job["State"] in ("Success", "Failure") else None
         job = api.wait_for(finished, 240, "the registration under authentication")
         if not api.check(job["State"] == "Success", "it succeeds (%s)" % job["Content"].get("Error", "")):
             return
         registration = job["Content"]["Registration"]
         decision = {"Decision": "approved", "Comment": "checked under authentication"}
-        status, _ = request(base, "POST", "/disc/review/%s/decision" % registration, decision, user=None)
+        status, _ = request(api, base, "POST", "/disc/review/%s/decision" % registration, decision, user=None)
         api.check(status == 401, "a decision without credentials is refused (%d)" % status)
-        status, answer = request(base, "POST", "/disc/review/%s/decision" % registration, decision)
+        status, answer = request(api, base, "POST", "/disc/review/%s/decision" % registration, decision)
         api.check(status == 200 and answer.get("User") == USER, "the decision answers User %r (%s)" % (USER, answer))
-        status, stored = request(base, "GET", "/instances/%s/metadata/1024" % registration)
+        status, stored = request(api, base, "GET", "/instances/%s/metadata/1024" % registration)
         api.check(status == 200 and isinstance(stored, dict) and stored.get("User") == USER
                   and stored.get("Decision") == "approved",
                   "the decision stored in the REG's metadata 1024 carries the user: %s" % (stored,))
-        listed = [r for r in request(base, "GET", "/disc/review")[1] if r["Registration"] == registration]
+        listed = [r for r in request(api, base, "GET", "/disc/review")[1] if r["Registration"] == registration]
         api.check(len(listed) == 1 and listed[0]["Decision"] == stored, "the list shows that decision and user")
     except Exception as error:  # a broken step is a failure, never a crash of the runner
         api.check(False, "authentication: unexpected error: %s" % error)

@@ -64,10 +64,10 @@ def check(condition, what):
     return condition
 
 
-def request(method, path, body=None, base=None):
+def request(method, path, body=None, base=None, headers=None):
     """(status, parsed JSON or raw bytes) of an HTTP request to Orthanc (`base`: another one)."""
     data = body if isinstance(body, (bytes, type(None))) else json.dumps(body).encode()
-    req = urllib.request.Request((base or BASE) + path, data=data, method=method)
+    req = urllib.request.Request((base or BASE) + path, data=data, method=method, headers=headers or {})
     try:
         with urllib.request.urlopen(req, timeout=300) as answer:
             status, payload = answer.status, answer.read()

@@ -1,19 +1,17 @@
-// disc-register run as a child process on small files: the outputs of a round trip, and the
+// disc-register (RunTool.h) on small files: the outputs of a round trip, and the
 // one-line errors with their exit codes.
 #include "ItkImageIo.h"
 #include "Phantom.h"
+#include "RunTool.h"
 
 #include <gtest/gtest.h>
 #include <json/reader.h>
 #include <json/value.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 
 #include <unistd.h>
 #include <fstream>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 
@@ -22,27 +20,6 @@ namespace disc
   namespace
   {
     const Mat3 kIdentity{{{{1, 0, 0}}, {{0, 1, 0}}, {{0, 0, 1}}}};
-
-    struct Outcome
-    {
-      int exitCode = -1;
-      std::string output;  // stdout and stderr
-    };
-
-    Outcome RunTool(const std::string& arguments)
-    {
-      const std::string command = std::string(DISC_REGISTER_PATH) + " " + arguments + " 2>&1";
-      Outcome outcome;
-      FILE* pipe = popen(command.c_str(), "r");
-      std::array<char, 4096> buffer;
-      for (size_t n; (n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0;)
-      {
-        outcome.output.append(buffer.data(), n);
-      }
-      const int status = pclose(pipe);
-      outcome.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-      return outcome;
-    }
 
     size_t LineCount(const std::string& text)
     {
@@ -85,7 +62,7 @@ namespace disc
   TEST_F(DiscRegisterTool, WritesAllOutputsAndSummary)
   {
     const fs::path out = folder_ / "out";
-    const Outcome outcome = RunTool(Inputs() + " --out " + out.string() +
+    const ToolOutcome outcome = RunDiscRegister(Inputs() + " --out " + out.string() +
                                     " --device cpu --levels 1 --max-iterations 4 --rigid-levels 2"
                                     " --rigid-iterations 100 --write-ab --quiet");
     ASSERT_EQ(outcome.exitCode, 0) << outcome.output;
@@ -131,8 +108,8 @@ namespace disc
   {
     const fs::path out = folder_ / "missing-out";
     const std::string missing = (folder_ / "nothing.mha").string();
-    const Outcome outcome =
-      RunTool("--ct " + missing + " --cbct " + (folder_ / "cbct.mha").string() + " --out " + out.string());
+    const ToolOutcome outcome =
+      RunDiscRegister("--ct " + missing + " --cbct " + (folder_ / "cbct.mha").string() + " --out " + out.string());
     EXPECT_EQ(outcome.exitCode, 1);
     EXPECT_EQ(LineCount(outcome.output), 1u) << outcome.output;
     EXPECT_NE(outcome.output.find(missing + ": no such file or folder"), std::string::npos) << outcome.output;
@@ -143,7 +120,7 @@ namespace disc
   {
     const fs::path empty = folder_ / "empty";
     fs::create_directories(empty);
-    const Outcome outcome = RunTool("--ct " + empty.string() + " --cbct " + (folder_ / "cbct.mha").string() +
+    const ToolOutcome outcome = RunDiscRegister("--ct " + empty.string() + " --cbct " + (folder_ / "cbct.mha").string() +
                                     " --out " + (folder_ / "empty-out").string());
     EXPECT_EQ(outcome.exitCode, 1);
     EXPECT_EQ(outcome.output, "disc-register: " + empty.string() + ": folder holds no DICOM image series\n");
@@ -151,7 +128,7 @@ namespace disc
 
   TEST_F(DiscRegisterTool, UnknownOptionIsAOneLineError)
   {
-    const Outcome outcome = RunTool(Inputs() + " --out x --levles 2");
+    const ToolOutcome outcome = RunDiscRegister(Inputs() + " --out x --levles 2");
     EXPECT_EQ(outcome.exitCode, 2);
     EXPECT_EQ(LineCount(outcome.output), 1u) << outcome.output;
     EXPECT_NE(outcome.output.find("unknown argument \"--levles\""), std::string::npos) << outcome.output;
@@ -169,7 +146,7 @@ namespace disc
     };
     for (const auto& [arguments, message] : cases)
     {
-      const Outcome outcome = RunTool(Inputs() + " --out x " + arguments);
+      const ToolOutcome outcome = RunDiscRegister(Inputs() + " --out x " + arguments);
       EXPECT_EQ(outcome.exitCode, 2) << arguments;
       EXPECT_EQ(LineCount(outcome.output), 1u) << outcome.output;
       EXPECT_NE(outcome.output.find(message), std::string::npos) << outcome.output;
@@ -178,7 +155,7 @@ namespace disc
 
   TEST_F(DiscRegisterTool, MissingRequiredArgument)
   {
-    const Outcome outcome = RunTool("--ct a.mha --out x");
+    const ToolOutcome outcome = RunDiscRegister("--ct a.mha --out x");
     EXPECT_EQ(outcome.exitCode, 2);
     EXPECT_NE(outcome.output.find("--ct, --cbct and --out are required"), std::string::npos) << outcome.output;
   }

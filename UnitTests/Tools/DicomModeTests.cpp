@@ -4,6 +4,7 @@
 #include "DicomFiles.h"
 #include "RegReader.h"
 #include "RtStructReader.h"
+#include "RunTool.h"
 #include "SeriesReader.h"
 #include "SyntheticStudy.h"
 
@@ -11,12 +12,9 @@
 #include <json/reader.h>
 #include <json/value.h>
 
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace fs = std::filesystem;
@@ -25,18 +23,6 @@ namespace disc
 {
   namespace
   {
-    int RunTool(const std::string& arguments, std::string& output)
-    {
-      FILE* pipe = popen((std::string(DISC_REGISTER_PATH) + " " + arguments + " 2>&1").c_str(), "r");
-      std::array<char, 4096> buffer;
-      for (size_t n; (n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0;)
-      {
-        output.append(buffer.data(), n);
-      }
-      const int status = pclose(pipe);
-      return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    }
-
     class DiscRegisterDicom : public ::testing::Test
     {
     protected:
@@ -69,12 +55,9 @@ namespace disc
   TEST_F(DiscRegisterDicom, WritesThePluginsOutputsAndTimesEveryStage)
   {
     const fs::path out = folder_ / "out";
-    std::string output;
-    ASSERT_EQ(RunTool(Inputs() + " --dicom-out --out " + out.string() +
-                        " --device cpu --levels 1 --max-iterations 4 --quiet",
-                      output),
-              0)
-      << output;
+    const ToolOutcome run =
+      RunDiscRegister(Inputs() + " --dicom-out --out " + out.string() + " --device cpu --levels 1 --max-iterations 4 --quiet");
+    ASSERT_EQ(run.exitCode, 0) << run.output;
 
     const auto reg = ReadDeformableRegistration(ReadFileBytes((out / "dicom/registration/REG0000.dcm").string()));
     EXPECT_EQ(reg.study.patientId, study_.options.patientId);
@@ -100,16 +83,15 @@ namespace disc
 
   TEST_F(DiscRegisterDicom, RefusesImageFilesAndAnEarlierRunsDicomFolder)
   {
-    std::string output;
-    EXPECT_EQ(RunTool("--ct " + (folder_ / "ct" / "ct0000.dcm").string() + " --cbct " + (folder_ / "cbct").string() +
-                        " --dicom-out --out " + (folder_ / "a").string(),
-                      output),
-              1);
-    EXPECT_NE(output.find("DICOM series folders"), std::string::npos) << output;
+    const ToolOutcome imageFile = RunDiscRegister("--ct " + (folder_ / "ct" / "ct0000.dcm").string() + " --cbct " +
+                                                  (folder_ / "cbct").string() + " --dicom-out --out " +
+                                                  (folder_ / "a").string());
+    EXPECT_EQ(imageFile.exitCode, 1);
+    EXPECT_NE(imageFile.output.find("DICOM series folders"), std::string::npos) << imageFile.output;
 
     fs::create_directories(folder_ / "b" / "dicom");
-    output.clear();
-    EXPECT_EQ(RunTool(Inputs() + " --dicom-out --out " + (folder_ / "b").string(), output), 2);
-    EXPECT_NE(output.find("already holds dicom/"), std::string::npos) << output;
+    const ToolOutcome earlier = RunDiscRegister(Inputs() + " --dicom-out --out " + (folder_ / "b").string());
+    EXPECT_EQ(earlier.exitCode, 2);
+    EXPECT_NE(earlier.output.find("already holds dicom/"), std::string::npos) << earlier.output;
   }
 }
