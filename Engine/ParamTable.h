@@ -59,6 +59,9 @@ namespace disc
           Range::AtLeast(0));
     visit(ParamKey{"StopWindow", "--stop-window", "N", "window of the stopping rule"}, p.stopWindow,
           Range::Between(1, 1000));
+    visit(ParamKey{"StopRelative", "--stop-relative", "F",
+                   "also stop when l(k−window) − l(k) ≤ F·l(k−window): the field grew by less than F over the window"},
+          p.stopRelative, Range::Between(0, 1));
     visit(ParamKey{"SmoothingSigma", "--sigma", "S",
                    "Gaussian of the field, voxels of the level (1.5 folded fields on simulated CBCTs)"},
           p.smoothingSigma, Range::Between(0, 10));

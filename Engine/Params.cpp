@@ -58,6 +58,7 @@ namespace disc
     p.hu0Floor = 0.0;
     p.ctBlurMm = 0.0;
     p.fovMarginMm = 0.0;
+    p.stopRelative = 0.0;
     return p;
   }
 

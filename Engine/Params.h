@@ -70,6 +70,12 @@ namespace disc
     // l(k) = sum|dr(k+1)| / sum|r(k)| (update over field magnitude, summed over valid voxels).
     double stopEpsilon = 1e-4;
     int stopWindow = 10;
+    // Beyond the paper: also stop when l fell by less than this share of l(k - window) over the
+    // window (StoppingRule.h). 0 = the published rule alone. 0.2: with the published rule alone
+    // the coarse level ran its 300-iteration cap on every test-bed case while the field slid,
+    // and stopping it after 22-25 iterations lowered the error on each of them
+    // (TestBed/results/2026-12-18-stopping).
+    double stopRelative = 0.2;
 
     // Gaussian regularisation of the field after each update, sigma in voxels of the level.
     // 3 rather than 1.5: on paper-size physics-simulated CBCTs 1.5 folded the field (min det J
@@ -122,7 +128,8 @@ namespace disc
   };
 
   // The method as published and as first implemented here: field smoothing 1.5 voxels, a force
-  // at every intensity difference, HU0 = 2|dHU| with no floor, the CT at its own resolution.
+  // at every intensity difference, HU0 = 2|dHU| with no floor, the CT at its own resolution,
+  // the force up to the field of view's edge, the published stopping rule alone.
   // The defaults differ where measurement on simulated CBCTs said so (TestBed/results/).
   RegistrationParams PaperParams();
 

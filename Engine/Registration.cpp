@@ -92,6 +92,7 @@ namespace disc
     iteration.smoothingSigma = params_.smoothingSigma;
     iteration.stopWindow = params_.stopWindow;
     iteration.stopEpsilon = params_.stopEpsilon;
+    iteration.stopRelative = params_.stopRelative;
     if (!disc)
     {
       return iteration;
@@ -125,7 +126,7 @@ namespace disc
     const int shrink = LevelShrink(level);
     const Geometry grid = LevelGeometry(full, shrink);
     backend_.BeginLevel(grid, shrink);
-    StoppingRule rule(params_.stopWindow, params_.stopEpsilon);
+    StoppingRule rule(params_.stopWindow, params_.stopEpsilon, params_.stopRelative);
     const int cap = params_.maxIterationsPerLevel;
     int k = 0;
     bool converged = false;

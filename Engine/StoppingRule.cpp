@@ -4,9 +4,10 @@
 
 namespace disc
 {
-  StoppingRule::StoppingRule(int window, double epsilon) :
+  StoppingRule::StoppingRule(int window, double epsilon, double relative) :
     window_(window),
-    epsilon_(epsilon)
+    epsilon_(epsilon),
+    relative_(relative)
   {
   }
 
@@ -18,7 +19,7 @@ namespace disc
     {
       return false;
     }
-    return StopRuleFires(history_[k - window_], l, epsilon_);
+    return StopRuleFires(history_[k - window_], l, epsilon_, relative_);
   }
 
   std::vector<double> StoppingRule::Recent() const

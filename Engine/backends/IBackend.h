@@ -48,6 +48,7 @@ namespace disc
     double smoothingSigma = 3;
     int stopWindow = 10;
     double stopEpsilon = 1e-4;
+    double stopRelative = 0;
   };
 
   // The results a caller downloads after the last level (IBackend::ExpectDownloads).

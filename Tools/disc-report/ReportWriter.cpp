@@ -440,7 +440,10 @@ namespace disc
       t += "- Registration: the CT-CBCT pipeline (ITK rigid pre-alignment, resampling, then the engine) with these "
            "parameters: " + std::to_string(p.levels) + " levels, at most " + std::to_string(p.maxIterationsPerLevel) +
            " iterations per level, stop when l(k-" + std::to_string(p.stopWindow) + ") - l(k) <= " +
-           FormatNumber(p.stopEpsilon, 5) + ", field smoothing sigma " + FormatNumber(p.smoothingSigma, 2) +
+           FormatNumber(p.stopEpsilon, 5) +
+           (p.stopRelative > 0 ? " or <= " + FormatNumber(p.stopRelative, 2) + " l(k-" + std::to_string(p.stopWindow) + ")"
+                               : std::string()) +
+           ", field smoothing sigma " + FormatNumber(p.smoothingSigma, 2) +
            " voxels, no force below " + FormatNumber(p.intensityDifferenceThreshold, 1) + " HU, patch radius " +
            std::to_string(p.patchRadius[0]) + ", fill radius " + std::to_string(p.fillRadius[0]) + "," +
            std::to_string(p.fillRadius[1]) + "," + std::to_string(p.fillRadius[2]) + ", h " + FormatNumber(p.fillH, 0) +

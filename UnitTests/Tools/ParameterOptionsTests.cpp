@@ -52,6 +52,7 @@ namespace disc
     EXPECT_DOUBLE_EQ(paper.hu0Floor, 0.0);
     EXPECT_DOUBLE_EQ(paper.ctBlurMm, 0.0);
     EXPECT_DOUBLE_EQ(paper.fovMarginMm, 0.0);
+    EXPECT_DOUBLE_EQ(paper.stopRelative, 0.0);  // the published stopping rule alone
     EXPECT_EQ(paper.levels, 2);
     EXPECT_EQ(paper.patchRadius, (std::array<int, 3>{{1, 1, 1}}));
     EXPECT_EQ(paper.fillRadius, (std::array<int, 3>{{3, 3, 1}}));

@@ -32,6 +32,7 @@ namespace disc
       return x.correct == y.correct && x.force == y.force &&
              x.minDifference == y.minDifference && x.smoothingSigma == y.smoothingSigma &&
              x.stopWindow == y.stopWindow && x.stopEpsilon == y.stopEpsilon &&
+             x.stopRelative == y.stopRelative &&
              cx.patchRadius == cy.patchRadius && cx.fillRadius == cy.fillRadius &&
              cx.fillH == cy.fillH && cx.hu0 == cy.hu0 && cx.aMin == cy.aMin &&
              cx.aMax == cy.aMax;
@@ -421,8 +422,8 @@ namespace disc
   {
     RunSteps(settings);
     cuda::LaunchFinishIteration(sums_.Get(), fill_.Get(), settings.stopWindow,
-                                settings.stopEpsilon, history_.Get(), records_.Get(),
-                                ran_.Get(), halt_.Get(), stream_.Get());
+                                settings.stopEpsilon, settings.stopRelative, history_.Get(),
+                                records_.Get(), ran_.Get(), halt_.Get(), stream_.Get());
   }
 
   std::vector<IterationStats> CudaBackend::RunIterations(const IterationSettings& settings,

@@ -28,7 +28,8 @@ namespace disc
       }
 
       __global__ void FinishIterationKernel(const double* sums, const FillProgress* fill,
-                                            int window, double epsilon, double* history,
+                                            int window, double epsilon, double relative,
+                                            double* history,
                                             IterationSums* records, int* ran, int* halt)
       {
         if (Halted(halt))
@@ -47,7 +48,7 @@ namespace disc
         *ran = index + 1;
         const double l = RelativeUpdate(record.sumUpdate, record.sumField);
         history[window + index] = l;
-        if (StopRuleFires(history[index], l, epsilon))
+        if (StopRuleFires(history[index], l, epsilon, relative))
         {
           *halt = 1;
         }
@@ -62,11 +63,11 @@ namespace disc
     }
 
     void LaunchFinishIteration(const double* sums, const FillProgress* fill, int window,
-                               double epsilon, double* history, IterationSums* records,
-                               int* ran, int* halt, cudaStream_t stream)
+                               double epsilon, double relative, double* history,
+                               IterationSums* records, int* ran, int* halt, cudaStream_t stream)
     {
-      FinishIterationKernel<<<1, 1, 0, stream>>>(sums, fill, window, epsilon, history, records,
-                                                 ran, halt);
+      FinishIterationKernel<<<1, 1, 0, stream>>>(sums, fill, window, epsilon, relative, history,
+                                                 records, ran, halt);
       CheckLaunch("FinishIterationKernel");
     }
   }

@@ -191,7 +191,7 @@ namespace disc
     // (history[0 .. window) holds the level's l before the batch, NaN where missing) and sets
     // *halt when the stopping rule fires.
     void LaunchFinishIteration(const double* sums, const FillProgress* fill, int window,
-                               double epsilon, double* history, IterationSums* records,
-                               int* ran, int* halt, cudaStream_t stream);
+                               double epsilon, double relative, double* history,
+                               IterationSums* records, int* ran, int* halt, cudaStream_t stream);
   }
 }
