@@ -77,6 +77,11 @@ namespace disc
     return g;
   }
 
+  ItkImage::Pointer NewItkImage(const Geometry& geometry)
+  {
+    return Allocate<ItkImage>(geometry);
+  }
+
   ItkImage::Pointer ToItk(const Image& image)
   {
     return ScalarToItk<ItkImage>(image);

@@ -19,6 +19,8 @@ namespace disc
   // Sets regions, spacing, origin and direction; the caller allocates.
   void SetGeometry(itk::ImageBase<3>& image, const Geometry& geometry);
 
+  // An allocated image of `geometry`, voxels not initialised (for a caller that fills the buffer).
+  ItkImage::Pointer NewItkImage(const Geometry& geometry);
   ItkImage::Pointer ToItk(const Image& image);
   ItkMask::Pointer ToItk(const Mask& mask);
   ItkField::Pointer ToItkLps(const DisplacementField& field);

@@ -67,46 +67,59 @@ namespace disc
         return coarse;
       }
 
-      // value(sum over its block of voxel(fine index)) for every coarse voxel, slices in parallel.
+      // store(coarse index, sum over its block of voxel(fine index)) for every coarse voxel,
+      // coarse slices in parallel. The fine rows are read once each, in memory order (a block
+      // at a time read f[1] x f[2] strided rows per coarse voxel: most of the stage's set-up);
+      // each block still sums in the order k, j, i.
       template <typename Voxel, typename Store>
       void ForEachBlock(const Geometry& fine, const Geometry& coarse, const Blocks& f, const Voxel& voxel,
                         const Store& store)
       {
+        const int width = coarse.size[0];
 #pragma omp parallel for schedule(static)
         for (int ck = 0; ck < coarse.size[2]; ck++)
         {
+          std::vector<double> sums(static_cast<size_t>(width));
           for (int cj = 0; cj < coarse.size[1]; cj++)
           {
-            for (int ci = 0; ci < coarse.size[0]; ci++)
+            std::fill(sums.begin(), sums.end(), 0.0);
+            for (int k = ck * f[2]; k < (ck + 1) * f[2]; k++)
             {
-              double sum = 0;
-              for (int k = ck * f[2]; k < (ck + 1) * f[2]; k++)
+              for (int j = cj * f[1]; j < (cj + 1) * f[1]; j++)
               {
-                for (int j = cj * f[1]; j < (cj + 1) * f[1]; j++)
+                size_t v = fine.Index(0, j, k);
+                for (int ci = 0; ci < width; ci++)
                 {
-                  const size_t row = fine.Index(ci * f[0], j, k);
+                  double sum = sums[ci];
                   for (int i = 0; i < f[0]; i++)
                   {
-                    sum += voxel(row + i);
+                    sum += voxel(v++);
                   }
+                  sums[ci] = sum;
                 }
               }
-              store(coarse.Index(ci, cj, ck), sum);
+            }
+            for (int ci = 0; ci < width; ci++)
+            {
+              store(coarse.Index(ci, cj, ck), sums[ci]);
             }
           }
         }
       }
 
-      // Block means of the image clamped to `window`.
-      Image BlockMeans(const Image& image, const Blocks& f, const Window& window)
+      // Block means of the image clamped to `window`, written straight into the ITK image the
+      // metric reads.
+      ItkImage::Pointer BlockMeans(const Image& image, const Blocks& f, const Window& window)
       {
-        Image coarse(BlockGeometry(image.geometry, f), 0.0f);
+        const Geometry coarse = BlockGeometry(image.geometry, f);
+        ItkImage::Pointer means = NewItkImage(coarse);
+        float* out = means->GetBufferPointer();
         const double inverse = 1.0 / (f[0] * f[1] * f[2]);
         ForEachBlock(
-          image.geometry, coarse.geometry, f,
+          image.geometry, coarse, f,
           [&](size_t v) { return static_cast<double>(std::clamp(image.voxels[v], window[0], window[1])); },
-          [&](size_t c, double sum) { coarse.voxels[c] = static_cast<float>(sum * inverse); });
-        return coarse;
+          [&](size_t c, double sum) { out[c] = static_cast<float>(sum * inverse); });
+        return means;
       }
 
       // The coarse voxels whose block lies mostly inside the mask (all of them without one).
@@ -179,12 +192,12 @@ namespace disc
           Level& level = levels[l];
           level.spacingMm = params.finestSpacingMm * std::pow(2.0, params.levels - 1 - l);
           const Blocks fixedBlocks = BlockFactors(inputs.fixed.geometry, level.spacingMm);
-          const Image fixed = BlockMeans(inputs.fixed, fixedBlocks, inputs.fixedWindow);
-          level.fixed = ToItk(fixed);
-          level.moving = ToItk(BlockMeans(*inputs.moving, BlockFactors(inputs.moving->geometry, level.spacingMm),
-                                          inputs.movingWindow));
-          level.samples = DrawSamples(MaskedVoxels(inputs.mask, inputs.fixed.geometry, fixed.geometry, fixedBlocks),
-                                      fixed.geometry, params.samplesPerLevel, centre, random, level.sampleRadius);
+          const Geometry fixedGrid = BlockGeometry(inputs.fixed.geometry, fixedBlocks);
+          level.fixed = BlockMeans(inputs.fixed, fixedBlocks, inputs.fixedWindow);
+          level.moving = BlockMeans(*inputs.moving, BlockFactors(inputs.moving->geometry, level.spacingMm),
+                                    inputs.movingWindow);
+          level.samples = DrawSamples(MaskedVoxels(inputs.mask, inputs.fixed.geometry, fixedGrid, fixedBlocks),
+                                      fixedGrid, params.samplesPerLevel, centre, random, level.sampleRadius);
         }
         return levels;
       }

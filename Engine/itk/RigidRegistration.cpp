@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <limits>
 #include <sstream>
 #include <vector>
@@ -119,7 +120,9 @@ namespace disc
       double best = std::numeric_limits<double>::infinity();
       Vec3 bestTranslation{{0, 0, 0}};
       auto consider = [&](const char* name, const Vec3& translation) {
-        const double value = metric(translation) * OverlapShare(points, inputs.moving->geometry, translation);
+        // No overlap at all makes the metric undefined (NaN): no candidate then.
+        const double product = metric(translation) * OverlapShare(points, inputs.moving->geometry, translation);
+        const double value = std::isfinite(product) ? product : std::numeric_limits<double>::infinity();
         if (value < best)
         {
           best = value;
