@@ -1,7 +1,7 @@
 // Accuracy floor of the whole CT-CBCT pipeline (ITK rigid stage, then DISC on the CPU) on a small
 // physics-simulated case with known truth. The bounds are the values disc-report measured on this
-// case (TestBed/results/2026-12-18-fov-margin) with a margin: a change that makes the
-// field worse than that fails here before it reaches a paper-size report.
+// case (TestBed/results/2026-12-18-stopping) with a margin: a change that makes the field worse
+// than that fails here before it reaches a paper-size report.
 #include "FieldMetrics.h"
 #include "RegisterCase.h"
 #include "SyntheticCase.h"
@@ -23,14 +23,15 @@ namespace
     return c;
   }
 
-  // Measured on 2026-12-18 with FovMargin 10 (disc-report --size small --seeds 1, engine defaults,
-  // CPU; TestBed/results/2026-12-18-fov-margin, small-m10); the engine is not bit-reproducible,
-  // hence the margins. Without FovMargin this case measured 4.16 / 7.86 mm and moved 4.89 mm on
-  // the identity. The identity bound guards against the drift; the goal of issue 14 (< 0.3 mm) is
-  // below today's value.
-  const double kMeasuredMeanMm = 3.59, kMeanBoundMm = 4.1;
-  const double kMeasuredP95Mm = 6.07, kP95BoundMm = 7.2;
-  const double kMeasuredIdentityMm = 1.63, kIdentityBoundMm = 2.2;
+  // Measured on 2026-12-18 with StopRelative 0.2 and FovMargin 10 (disc-report --size small
+  // --seeds 1, engine defaults, CPU; TestBed/results/2026-12-18-stopping); the engine is not
+  // bit-reproducible, hence the margins. With the published stopping rule alone this case measured
+  // 3.59 / 6.07 mm and moved 1.63 mm on the identity, and without FovMargin 4.16 / 7.86 mm and
+  // 4.89 mm. The identity bound guards against the drift; the goal of issue 14 (< 0.3 mm) is below
+  // today's value.
+  const double kMeasuredMeanMm = 2.10, kMeanBoundMm = 2.6;
+  const double kMeasuredP95Mm = 4.21, kP95BoundMm = 5.2;
+  const double kMeasuredIdentityMm = 1.21, kIdentityBoundMm = 1.7;
 
   // The field alone, DISC on the CPU, from `ct` to the case's CBCT.
   CaseResult RegisterOnCpu(const SyntheticCase& c, const Image& ct)
