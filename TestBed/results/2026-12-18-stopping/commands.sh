@@ -55,3 +55,13 @@ $B/disc-bench/disc-bench --sizes 256x256x68 --no-cuda --threads 2 --repeat 1
 $B/disc-bench/disc-bench --sizes 512x512x136 --no-cuda --threads 2 --repeat 1 --cpu-max-voxels 40000000
 $B/disc-report/disc-report --out $C/elastix-timing --case $R/phantom-seed1 --case $R/phantom-seed2 --peers elastix \
   --identity off --threads 2
+
+# 6. A window of 5 (README's last section), disc-register + disc-eval on the paper-size cases.
+for c in phantom-seed1 phantom-seed2 pelvic-seed3 pancreas-seed4; do
+  for cfg in "5 0.1" "5 0.2" "10 0.2"; do
+    set -- $cfg
+    $B/disc-register/disc-register --ct $R/$c/ct.mha --cbct $R/$c/cbct.mha --out $C/$c-w$1r$2 --device cpu --quiet \
+      --stop-window $1 --stop-relative $2
+  done
+  $B/disc-eval/disc-eval --case $R/$c --threads 2 --disc $C/$c-w10r0.2 --disc $C/$c-w5r0.2 --disc $C/$c-w5r0.1
+done
