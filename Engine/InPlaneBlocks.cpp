@@ -22,15 +22,21 @@ namespace disc
     }
   }
 
-  Geometry InPlaneBlockGeometry(const Geometry& geometry, int f)
+  Geometry BlockGeometry(const Geometry& geometry, const std::array<int, 3>& f)
   {
     Geometry out = geometry;
-    out.size[0] = geometry.size[0] / f;
-    out.size[1] = geometry.size[1] / f;
-    out.spacing[0] *= f;
-    out.spacing[1] *= f;
-    out.origin = geometry.IndexToPoint({{0.5 * (f - 1), 0.5 * (f - 1), 0}});
+    for (int a = 0; a < 3; a++)
+    {
+      out.size[a] = geometry.size[a] / f[a];
+      out.spacing[a] *= f[a];
+    }
+    out.origin = geometry.IndexToPoint({{0.5 * (f[0] - 1), 0.5 * (f[1] - 1), 0.5 * (f[2] - 1)}});
     return out;
+  }
+
+  Geometry InPlaneBlockGeometry(const Geometry& geometry, int f)
+  {
+    return BlockGeometry(geometry, {{f, f, 1}});
   }
 
   Image InPlaneBlockMeans(const Image& image, int f, std::optional<float> padding)

@@ -6,8 +6,13 @@
 
 #include <optional>
 
+#include <array>
+
 namespace disc
 {
+  // The grid of whole f[0] x f[1] x f[2] blocks, each new voxel centred on its block (the rigid
+  // stage's pyramid uses it along all three axes).
+  Geometry BlockGeometry(const Geometry& geometry, const std::array<int, 3>& f);
   Geometry InPlaneBlockGeometry(const Geometry& geometry, int f);
 
   // The mean of each block; with `padding`, a block touching a padding voxel is padding, so a

@@ -2,6 +2,7 @@
 // (the CT is brought to about the level's spacing before anything is sampled), a fixed sample
 // budget per level and a regular-step descent that halves its step when it overshoots.
 #include "Exception.h"
+#include "InPlaneBlocks.h"
 #include "RigidSteps.h"
 
 #include <algorithm>
@@ -46,25 +47,6 @@ namespace disc
           f[a] = std::min(f[a], geometry.size[a]);
         }
         return f;
-      }
-
-      // The grid of whole blocks, each coarse voxel centred on its block.
-      Geometry BlockGeometry(const Geometry& geometry, const Blocks& f)
-      {
-        Geometry coarse = geometry;
-        Vec3 shift{};
-        for (int a = 0; a < 3; a++)
-        {
-          coarse.size[a] = geometry.size[a] / f[a];
-          coarse.spacing[a] = geometry.spacing[a] * f[a];
-          shift[a] = 0.5 * (f[a] - 1) * geometry.spacing[a];
-        }
-        const Vec3 lps = geometry.AxesToLps(shift);
-        for (int a = 0; a < 3; a++)
-        {
-          coarse.origin[a] += lps[a];
-        }
-        return coarse;
       }
 
       // store(coarse index, sum over its block of voxel(fine index)) for every coarse voxel,
