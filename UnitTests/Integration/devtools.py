@@ -18,6 +18,8 @@ import tempfile
 import time
 import urllib.request
 
+import processes
+
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 
 
@@ -173,11 +175,5 @@ class Browser:
     def close(self):
         if getattr(self, "socket", None):
             self.socket.close()
-        if self.process.poll() is None:
-            self.process.terminate()
-            try:
-                self.process.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
+        processes.stop(self.process, timeout=20)
         shutil.rmtree(self.profile, ignore_errors=True)

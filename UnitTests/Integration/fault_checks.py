@@ -19,6 +19,8 @@ import signal
 import subprocess
 import time
 
+import processes
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 OUTPUT_MARK = 5472  # ResultStore.h
 # The small CBCT (36x44x14), registered by the automation: a deformable stage long enough to be
@@ -72,13 +74,7 @@ class Server:
         self.process = self.api.start_orthanc(self.config, self.log, self.base)
 
     def kill(self, sig=signal.SIGKILL):
-        self.process.send_signal(sig)
-        try:
-            self.process.wait(timeout=60)
-        except subprocess.TimeoutExpired:
-            self.process.kill()
-            self.process.wait()
-        return self.process.returncode
+        return processes.stop(self.process, sig)
 
     def restart(self, sig=signal.SIGKILL):
         code = self.kill(sig)

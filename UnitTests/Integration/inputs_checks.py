@@ -21,6 +21,8 @@ import sys
 import threading
 import time
 
+import processes
+
 PYTHON_WITH_PYDICOM = "/usr/bin/python3"
 ENDLESS = {"Levels": 1, "MaxIterationsPerLevel": 100000, "StopEpsilon": 0, "StopWindow": 1000,
            "IntensityDifferenceThreshold": 0, "Rigid": {"Enabled": False}}
@@ -280,12 +282,7 @@ def check_stop_while_waiting(api, server, process, ids):
     api.wait_for(lambda: len([j for j in server.jobs() if j["State"] == "Running"]) >= running + 2, 60,
                  "two running jobs")
     started = time.time()
-    process.send_signal(signal.SIGTERM)
-    try:
-        process.wait(timeout=STOP_BOUND)
-    except subprocess.TimeoutExpired:
-        process.kill()
-        process.wait()
+    processes.stop(process, signal.SIGTERM, STOP_BOUND)
     elapsed = time.time() - started
     for t in threads:
         t.join(10)

@@ -31,6 +31,7 @@ import urllib.error
 import urllib.request
 
 import fault_checks
+import processes
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 PG_INDEX = "/usr/share/orthanc/plugins/libOrthancPostgreSQLIndex.so"  # dpkg -L orthanc-postgresql
@@ -89,13 +90,8 @@ class PostgreSQL:
                         "orthanc"], check=True, capture_output=True)
 
     def stop(self):
-        if self.process is not None and self.process.poll() is None:
-            self.process.send_signal(signal.SIGINT)  # "fast" shutdown
-            try:
-                self.process.wait(timeout=60)
-            except subprocess.TimeoutExpired:
-                self.process.kill()
-                self.process.wait()
+        if self.process is not None:
+            processes.stop(self.process, signal.SIGINT)  # "fast" shutdown
         shutil.rmtree(self.folder, ignore_errors=True)
 
 

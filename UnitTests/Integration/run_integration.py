@@ -21,7 +21,6 @@ import json
 import os
 import re
 import shutil
-import signal
 import socket
 import subprocess
 import sys
@@ -35,6 +34,7 @@ import fault_checks
 import inputs_checks
 import multinode_checks
 import outputs_checks
+import processes
 import review_checks
 import soak_checks
 
@@ -197,13 +197,7 @@ def start_orthanc(config, log_path, base=None):
 
 
 def stop_orthanc(process):
-    if process.poll() is None:
-        process.send_signal(signal.SIGTERM)
-        try:
-            process.wait(timeout=60)
-        except subprocess.TimeoutExpired:
-            process.kill()
-            process.wait()
+    processes.stop(process)
 
 
 def test_bad_configuration(work, plugin):
