@@ -114,6 +114,13 @@ namespace disc
     visit(ParamKey{"Rigid.SamplesPerLevel", "--rigid-samples", "N",
                    "pyramid: CBCT samples the metric reads per level"},
           p.rigid.samplesPerLevel, Range::Between(1000, 10000000));
+    visit(ParamKey{"Rigid.KeepDelivered", "--no-keep-delivered", nullptr,
+                   "in a shared frame, keep the delivered alignment unless the rigid result matches the soft "
+                   "tissue clearly better (Rigid.SoftTissueGain)"},
+          p.rigid.keepDelivered, Range::Any());
+    visit(ParamKey{"Rigid.SoftTissueGain", "--soft-tissue-gain", "F",
+                   "share by which the rigid result's soft-tissue match must beat the delivered alignment's"},
+          p.rigid.softTissueGain, Range::AtLeast(0));
     visit(ParamKey{"Plausibility.MaxRigidCorrection", "--max-rigid-correction", "MM",
                    "refuse a rigid result that moves the CBCT's field-of-view centre farther from where the "
                    "coordinates put it (the shared frame, or on the CT's centre when frames are far apart), mm"},

@@ -40,6 +40,13 @@ namespace disc
     double finestSpacingMm = 2.0;  // pyramid: spacing of the finest level
     int samplesPerLevel = 10000;   // pyramid: fixed-image samples per level
     double samplingFraction = 0.05;  // full resolution: share of the voxels sampled
+    // In a shared frame, the result is discarded for the alignment the CBCT arrived with unless
+    // it matches the soft tissue better by more than the share softTissueGain
+    // (SoftTissueMatch.h): the rigid metric is led by bone, and organs that slid against it
+    // stay where the delivered set-up put them. The set-up that was treated is the prior a
+    // correction has to beat clearly.
+    bool keepDelivered = true;
+    double softTissueGain = 0.1;
   };
 
   // Refusals of implausible pairs and results: a clear failure before anything is written.

@@ -17,6 +17,7 @@ namespace disc
   {
     RigidTransform transform;            // CBCT point -> CT point, LPS mm
     std::string initialization;          // the starting point chosen: "identity", "centroids", "centres"
+                                         // (the pipeline: "delivered" when it kept the delivered alignment)
     double metricValue = 0;              // final Mattes MI (negative: lower is better)
     std::vector<int> iterationsPerLevel; // coarsest level first
     double seconds = 0;

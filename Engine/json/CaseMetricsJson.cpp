@@ -92,6 +92,13 @@ namespace disc
   {
     Json::Value metrics(Json::objectValue);
     metrics["Rigid"] = RigidMetrics(result.rigid);
+    if (result.softTissue.points)
+    {
+      Json::Value& soft = metrics["Rigid"]["SoftTissueMatch"];
+      soft["Delivered"] = FiniteOrNull(result.softTissue.delivered);
+      soft["Rigid"] = FiniteOrNull(result.softTissue.rigid);
+      soft["Points"] = static_cast<Json::UInt64>(result.softTissue.points);
+    }
     metrics["Deformable"] = DeformableMetrics(result.registration, result.valid);
     metrics["Convergence"] = ConvergenceJson(result.registration.log);
     Json::Value& structures = metrics["Structures"] = Json::Value(Json::arrayValue);

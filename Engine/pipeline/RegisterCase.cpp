@@ -106,8 +106,30 @@ namespace disc
       }
     }
 
+    // The delivered alignment replaces the rigid result unless that matches the soft tissue
+    // better by more than the share `gain`; `comparison` receives both scores.
+    void KeepDeliveredUnlessBeaten(const Image& ct, const Image& cbct, const Mask& metricMask, double gain,
+                                   RigidResult& rigid, SoftTissueComparison& comparison, const RunContext& context)
+    {
+      const Clock::time_point start = Clock::now();
+      comparison = CompareSoftTissueMatch(ct, cbct, metricMask, rigid.transform);
+      rigid.seconds += SecondsSince(start);  // part of the rigid stage
+      std::ostringstream line;
+      line << "soft-tissue match (local correlation on " << comparison.points << " points): delivered alignment "
+           << comparison.delivered << ", rigid result " << comparison.rigid;
+      if (comparison.points == 0 || comparison.rigid - comparison.delivered > gain * std::abs(comparison.delivered))
+      {
+        context.Log(LogLevel::Info, line.str() + ": the rigid result is kept");
+        return;
+      }
+      context.Log(LogLevel::Warning, line.str() + ": the rigid result is discarded, the delivered alignment kept (it "
+                                                  "is not beaten by Rigid.SoftTissueGain " + Number(gain) + ")");
+      rigid.transform = RigidTransform();
+      rigid.initialization = "delivered";
+    }
+
     RigidResult AlignRigidly(const Image& ct, const Image& cbct, const Mask& fov, const RegistrationParams& params,
-                             const RunContext& context)
+                             SoftTissueComparison& softTissue, const RunContext& context)
     {
       if (!params.rigid.enabled)
       {
@@ -135,6 +157,10 @@ namespace disc
                           ", more than Plausibility.MaxRigidCorrection (" +
                           Number(params.plausibility.maxRigidCorrectionMm) +
                           " mm): are CT and CBCT of the same patient and region?");
+      }
+      if (params.rigid.keepDelivered && correction.reference == "identity")
+      {
+        KeepDeliveredUnlessBeaten(ct, cbct, metricMask, params.rigid.softTissueGain, rigid, softTissue, context);
       }
       return rigid;
     }
@@ -292,7 +318,7 @@ namespace disc
 
     CaseResult result;
     const Mask fov = EstimateCbctFieldOfView(cbct, input.params.cbctPaddingValue);
-    result.rigid = AlignRigidly(ct, cbct, fov, input.params, context);
+    result.rigid = AlignRigidly(ct, cbct, fov, input.params, result.softTissue, context);
     result.seconds.Add(Stage::Rigid, result.rigid.seconds);
 
     context.Report(Stage::Resample, 0);

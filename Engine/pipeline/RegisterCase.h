@@ -3,7 +3,9 @@
 // CT, a CBCT and optionally the CT's structures in; the field, the deformed CT, the corrected
 // CBCT and the structures on the CBCT out. Steps:
 //   rigid pre-alignment (skipped when params.rigid.enabled is false; its metric sees the CBCT
-//   field of view less a 20 mm margin, where truncation bands and shading are worst)
+//   field of view less a 20 mm margin, where truncation bands and shading are worst); in a shared
+//   frame, discarded for the delivered alignment when that matches the soft tissue better
+//   (Rigid.KeepDelivered, SoftTissueMatch.h)
 //   -> CT resampled onto the CBCT grid
 //   -> valid mask = CBCT field of view AND CT coverage
 //   -> DISC / demons on the chosen back end, on the bounding box of the valid voxels, pasted
@@ -17,6 +19,7 @@
 #include "Registration.h"
 #include "RigidRegistration.h"
 #include "RunContext.h"
+#include "SoftTissueMatch.h"
 #include "Structure.h"
 #include "StructurePropagation.h"
 #include "Volume.h"
@@ -38,7 +41,9 @@ namespace disc
 
   struct CaseResult
   {
-    RigidResult rigid;                // identity with initialization "disabled" when skipped
+    RigidResult rigid;                // identity with initialization "disabled" when skipped, "delivered" when
+                                      // the delivered alignment was kept
+    SoftTissueComparison softTissue;  // the rigid result against the delivered alignment (points 0: not compared)
     RegistrationResult registration;  // on the CBCT grid; its field maps into the rigidly resampled CT
     Image deformedCt;                 // original CT sampled at R(x + u(x)) (one interpolation)
     Mask valid;                       // CBCT field of view AND CT coverage

@@ -101,6 +101,12 @@ namespace disc
     out["inputs"]["cbctGeometry"] = GeometryToJson(cbct);
     out["parameters"] = ParametersToJson(line.params);
     out["rigid"] = RigidToJson(line.params, result.rigid);
+    if (result.softTissue.points)
+    {
+      out["rigid"]["softTissueMatch"]["delivered"] = FiniteOrNull(result.softTissue.delivered);
+      out["rigid"]["softTissueMatch"]["rigid"] = FiniteOrNull(result.softTissue.rigid);
+      out["rigid"]["softTissueMatch"]["points"] = static_cast<Json::UInt64>(result.softTissue.points);
+    }
     out["deformable"] = DeformableToJson(result.registration);
     size_t valid = 0;
     for (uint8_t v : result.valid.voxels)

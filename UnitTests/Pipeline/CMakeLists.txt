@@ -3,6 +3,6 @@ if(NOT DISC_WITH_ITK)
   return()
 endif()
 add_executable(disc-pipeline-tests RegisterCaseTests.cpp PlausibilityTests.cpp ResolutionMatchTests.cpp
-  CaseSimilarityTests.cpp)
+  CaseSimilarityTests.cpp SoftTissueMatchTests.cpp)
 target_link_libraries(disc-pipeline-tests PRIVATE disc_pipeline disc_test_support GTest::gtest_main)
 gtest_discover_tests(disc-pipeline-tests DISCOVERY_TIMEOUT 60)
