@@ -83,36 +83,80 @@ namespace disc
     }
 
     // The next pass's candidates: the unknown voxels in T of a voxel the last pass filled (no
-    // other unknown voxel has gained a known neighbour), each once and in index order.
-    void NextCandidates(CpuLevel& level, const std::array<int, 3>& r)
+    // other unknown voxel has gained a known neighbour), each once and in index order. T is
+    // symmetric, so the same list comes from either side: from the neighbourhoods of the voxels
+    // just filled, or by looking for one of them in the neighbourhood of each voxel still
+    // unknown (in parallel); whichever side has fewer voxels is searched.
+    void NextCandidates(CpuLevel& level, const std::array<int, 3>& r, int threads)
     {
       const auto& size = level.grid.size;
       const size_t nx = size[0], slice = nx * size[1];
       uint8_t* state = level.fillState.data();
+      auto& pending = level.pending;
+      pending.erase(std::remove_if(pending.begin(), pending.end(),
+                                   [&](uint32_t v) { return state[v] != FillState_Unknown; }),
+                    pending.end());
       level.remaining.clear();
-      for (uint32_t v : level.newlyKnown)
+      if (pending.size() < level.newlyKnown.size())
       {
-        const Neighbourhood t = NeighbourhoodOf(v, size, r);
-        for (int z = t.z0; z <= t.z1; z++)
+        for (uint32_t v : level.newlyKnown)
         {
-          for (int y = t.y0; y <= t.y1; y++)
+          state[v] = FillState_JustFilled;
+        }
+        ParallelForDynamic(static_cast<int64_t>(pending.size()), threads, [&](int64_t e) {
+          const Neighbourhood t = NeighbourhoodOf(pending[e], size, r);
+          bool reached = false;
+          for (int z = t.z0; z <= t.z1 && !reached; z++)
           {
-            const size_t row = z * slice + y * nx;
-            for (size_t n = row + t.x0; n <= row + t.x1; n++)
+            for (int y = t.y0; y <= t.y1 && !reached; y++)
             {
-              if (state[n] == FillState_Unknown)
+              const size_t row = z * slice + y * nx;
+              for (size_t n = row + t.x0; n <= row + t.x1 && !reached; n++)
               {
-                state[n] = FillState_Candidate;
-                level.remaining.push_back(static_cast<uint32_t>(n));
+                reached = state[n] == FillState_JustFilled;
+              }
+            }
+          }
+          level.filled[e] = reached;
+        });
+        for (size_t e = 0; e < pending.size(); e++)
+        {
+          if (level.filled[e])
+          {
+            level.remaining.push_back(pending[e]);
+          }
+        }
+        for (uint32_t v : level.newlyKnown)
+        {
+          state[v] = FillState_Known;
+        }
+      }
+      else
+      {
+        for (uint32_t v : level.newlyKnown)
+        {
+          const Neighbourhood t = NeighbourhoodOf(v, size, r);
+          for (int z = t.z0; z <= t.z1; z++)
+          {
+            for (int y = t.y0; y <= t.y1; y++)
+            {
+              const size_t row = z * slice + y * nx;
+              for (size_t n = row + t.x0; n <= row + t.x1; n++)
+              {
+                if (state[n] == FillState_Unknown)
+                {
+                  state[n] = FillState_Candidate;
+                  level.remaining.push_back(static_cast<uint32_t>(n));
+                }
               }
             }
           }
         }
-      }
-      std::sort(level.remaining.begin(), level.remaining.end());
-      for (uint32_t v : level.remaining)
-      {
-        state[v] = FillState_Unknown;
+        std::sort(level.remaining.begin(), level.remaining.end());
+        for (uint32_t v : level.remaining)
+        {
+          state[v] = FillState_Unknown;
+        }
       }
       std::swap(level.unknown, level.remaining);
     }
@@ -130,6 +174,7 @@ namespace disc
           level.unknown.push_back(static_cast<uint32_t>(v));
         }
       }
+      level.pending = level.unknown;
       size_t unfilled = level.unknown.size();
       level.stats.maskedCount = static_cast<double>(unfilled);
       level.stats.fillPasses = 0;
@@ -160,7 +205,7 @@ namespace disc
         unfilled -= level.newlyKnown.size();
         if (unfilled > 0)
         {
-          NextCandidates(level, settings.fillRadius);
+          NextCandidates(level, settings.fillRadius, threads);
         }
       }
       // The voxels no pass reached.

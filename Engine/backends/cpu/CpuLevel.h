@@ -14,7 +14,8 @@ namespace disc
     FillState_Outside = 0,  // not a valid voxel: never corrected
     FillState_Known = 1,    // a and b are set
     FillState_Unknown = 2,  // masked by xi, waiting for the fill
-    FillState_Candidate = 3 // unknown, already listed for the next fill pass
+    FillState_Candidate = 3, // unknown, already listed for the next fill pass
+    FillState_JustFilled = 4 // known since the last pass (only while the next pass's list is made)
   };
 
   struct CpuLevel
@@ -52,6 +53,7 @@ namespace disc
     std::vector<uint32_t> unknown;     // the pass's candidates: voxels still to fill
     std::vector<uint32_t> remaining;   // the next pass's list
     std::vector<uint32_t> newlyKnown;  // voxels the last pass filled
+    std::vector<uint32_t> pending;     // every voxel still unknown, in index order
     std::vector<float> newA;           // per entry of `unknown`
     std::vector<float> newB;
     std::vector<uint8_t> filled;
