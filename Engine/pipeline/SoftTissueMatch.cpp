@@ -4,16 +4,18 @@
 #include "IndexBox.h"
 #include "MaskErosion.h"
 #include "PointwiseMath.h"
+#include "backends/cpu/CpuParallel.h"
 
 #include <algorithm>
 #include <array>
+#include <thread>
 #include <vector>
 
 namespace disc
 {
   namespace
   {
-    constexpr double kGridSpacingMm = 2.0;         // in-plane spacing of the scoring grid
+    constexpr double kGridSpacingMm = 3.0;         // in-plane spacing of the scoring grid
     constexpr double kWindowRadiusInPlaneMm = 5.0;  // window half-widths
     constexpr double kWindowRadiusAlongSlicesMm = 4.0;
     constexpr float kBoneHu = 250.0f;               // CT bone (and contrast), kept out of every window
@@ -29,72 +31,96 @@ namespace disc
       return std::max(1, static_cast<int>(std::lround(mm / spacing)));
     }
 
-    // Sums over the window [i - r, i + r] along `axis` (clipped at the grid), in place.
-    void BoxSumAlong(std::vector<double>& values, const std::array<int, 3>& size, int axis, int r)
+    // Sums over the window [i - r, i + r] along `axis` (clipped at the grid), in place, from
+    // prefix sums built a plane (or row) at a time: every inner loop runs along memory.
+    void BoxSumAlong(std::vector<double>& values, std::vector<double>& prefix, const std::array<int, 3>& size,
+                     int axis, int r)
     {
       const size_t stride = axis == 0 ? 1 : axis == 1 ? size[0] : static_cast<size_t>(size[0]) * size[1];
       const int n = size[axis];
-      const size_t lines = values.size() / n;
-      std::vector<double> prefix(n + 1);
-      for (size_t line = 0; line < lines; line++)
+      const size_t block = stride * n;
+      prefix = values;
+      for (size_t base = 0; base < values.size(); base += block)
       {
-        // The line's first voxel: `line` counts the voxels of the other two axes.
-        const size_t below = line % stride, above = line / stride;
-        const size_t first = below + above * stride * n;
-        prefix[0] = 0;
-        for (int i = 0; i < n; i++)
+        for (int i = 1; i < n; i++)
         {
-          prefix[i + 1] = prefix[i] + values[first + i * stride];
+          double* row = &prefix[base + i * stride];
+          const double* previous = row - stride;
+          for (size_t c = 0; c < stride; c++)
+          {
+            row[c] += previous[c];
+          }
         }
         for (int i = 0; i < n; i++)
         {
-          values[first + i * stride] = prefix[std::min(n, i + r + 1)] - prefix[std::max(0, i - r)];
+          double* out = &values[base + i * stride];
+          const double* high = &prefix[base + std::min(n - 1, i + r) * stride];
+          const int low = i - r - 1;
+          for (size_t c = 0; c < stride; c++)
+          {
+            out[c] = low >= 0 ? high[c] - prefix[base + low * stride + c] : high[c];
+          }
         }
       }
     }
 
     void BoxSum(std::vector<double>& values, const std::array<int, 3>& size, const std::array<int, 3>& radius)
     {
+      std::vector<double> prefix;
       for (int a = 0; a < 3; a++)
       {
-        BoxSumAlong(values, size, a, radius[a]);
+        BoxSumAlong(values, prefix, size, a, radius[a]);
       }
     }
 
-    // Local correlation of `a` and `b` at every voxel (windows of `radius`); `bVariance`, when
-    // given, receives b's local variance.
-    std::vector<double> LocalCorrelation(const Image& a, const Image& b, const std::array<int, 3>& radius,
-                                         std::vector<double>* bVariance = nullptr)
+    // Local correlation of the fixed image with each moving image at every voxel (windows of
+    // `radius`), and the fixed image's local variance. The box sums (three for the fixed image,
+    // three per moving one) run in parallel.
+    struct LocalCorrelations
     {
-      const size_t n = a.voxels.size();
-      std::vector<double> sa(n), sb(n), saa(n), sbb(n), sab(n), count(n, 1.0);
+      std::vector<double> fixedVariance;
+      std::vector<std::vector<double>> correlation;  // per moving image
+    };
+    LocalCorrelations Correlate(const Image& fixed, const std::vector<const Image*>& moving,
+                                const std::array<int, 3>& radius)
+    {
+      const size_t n = fixed.voxels.size();
+      // sums[0..2]: count, fixed, fixed^2; then per moving image: moving, moving^2, moving x fixed.
+      std::vector<std::vector<double>> sums(3 + 3 * moving.size(), std::vector<double>(n));
       for (size_t v = 0; v < n; v++)
       {
-        const double x = a.voxels[v], y = b.voxels[v];
-        sa[v] = x;
-        sb[v] = y;
-        saa[v] = x * x;
-        sbb[v] = y * y;
-        sab[v] = x * y;
-      }
-      for (auto* s : {&sa, &sb, &saa, &sbb, &sab, &count})
-      {
-        BoxSum(*s, a.geometry.size, radius);
-      }
-      std::vector<double> correlation(n);
-      for (size_t v = 0; v < n; v++)
-      {
-        const double m = count[v];
-        const double va = saa[v] / m - (sa[v] / m) * (sa[v] / m);
-        const double vb = sbb[v] / m - (sb[v] / m) * (sb[v] / m);
-        const double cov = sab[v] / m - (sa[v] / m) * (sb[v] / m);
-        correlation[v] = cov / std::sqrt((std::max(va, 0.0) + kVarianceFloor) * (std::max(vb, 0.0) + kVarianceFloor));
-        if (bVariance)
+        const double y = fixed.voxels[v];
+        sums[0][v] = 1;
+        sums[1][v] = y;
+        sums[2][v] = y * y;
+        for (size_t m = 0; m < moving.size(); m++)
         {
-          (*bVariance)[v] = vb;
+          const double x = moving[m]->voxels[v];
+          sums[3 + 3 * m][v] = x;
+          sums[4 + 3 * m][v] = x * x;
+          sums[5 + 3 * m][v] = x * y;
         }
       }
-      return correlation;
+      const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+      ParallelForDynamic(static_cast<int64_t>(sums.size()), threads,
+                         [&](int64_t s) { BoxSum(sums[s], fixed.geometry.size, radius); });
+      LocalCorrelations out{std::vector<double>(n), std::vector<std::vector<double>>(moving.size(), std::vector<double>(n))};
+      for (size_t v = 0; v < n; v++)
+      {
+        const double count = sums[0][v];
+        const double meanFixed = sums[1][v] / count;
+        const double vb = sums[2][v] / count - meanFixed * meanFixed;
+        out.fixedVariance[v] = vb;
+        for (size_t m = 0; m < moving.size(); m++)
+        {
+          const double meanMoving = sums[3 + 3 * m][v] / count;
+          const double va = sums[4 + 3 * m][v] / count - meanMoving * meanMoving;
+          const double cov = sums[5 + 3 * m][v] / count - meanMoving * meanFixed;
+          out.correlation[m][v] =
+            cov / std::sqrt((std::max(va, 0.0) + kVarianceFloor) * (std::max(vb, 0.0) + kVarianceFloor));
+        }
+      }
+      return out;
     }
 
     // The CT at transform(x) for every voxel x of `grid` (trilinear), and where that lies inside the
@@ -155,9 +181,10 @@ namespace disc
     const Sampled moved = SampleCt(ct, grid, rigid);
     const Mask softDelivered = FarFromBone(delivered.ct, radius);
     const Mask softRigid = FarFromBone(moved.ct, radius);
-    std::vector<double> cbctVariance(fixed.voxels.size());
-    const std::vector<double> nccDelivered = LocalCorrelation(delivered.ct, fixed, radius, &cbctVariance);
-    const std::vector<double> nccRigid = LocalCorrelation(moved.ct, fixed, radius);
+    const LocalCorrelations local = Correlate(fixed, {&delivered.ct, &moved.ct}, radius);
+    const std::vector<double>& cbctVariance = local.fixedVariance;
+    const std::vector<double>& nccDelivered = local.correlation[0];
+    const std::vector<double>& nccRigid = local.correlation[1];
 
     std::vector<size_t> candidates;
     for (size_t v = 0; v < inRegion.voxels.size(); v++)

@@ -5,10 +5,12 @@
 // pancreas pair: vertebrae 15 mm apart as delivered, bowel and stomach aligned), and a smooth
 // deformable field cannot bring back organs that a bone alignment moved away.
 //
-// The measure is local normalised cross-correlation on a grid of about 2 mm, in windows of about
-// 11 x 11 x 8 mm (the CBCT's shading, smooth over centimetres, drops out of a window), averaged
-// over the region's points whose window holds no CT bone under either transform and, of those,
-// the half with the most CBCT structure. Both transforms are scored on the same points.
+// The measure is local normalised cross-correlation on a grid of about 3 mm (in-plane blocks of the
+// CBCT), in windows of radius 5 mm in-plane and 4 mm along the slices rounded to whole voxels
+// (13-16 mm and 9-13 mm wide on the cases measured; the CBCT's shading, smooth over centimetres,
+// drops out of a window), averaged over the region's points whose window
+// holds no CT bone under either transform and, of those, the half with the most CBCT structure.
+// Both transforms are scored on the same points.
 #include "RigidTransform.h"
 #include "Volume.h"
 
