@@ -4,7 +4,7 @@
 #include "IndexBox.h"
 #include "MaskErosion.h"
 #include "PointwiseMath.h"
-#include "backends/cpu/CpuParallel.h"
+#include "backends/cpu/CpuSeparable.h"
 
 #include <algorithm>
 #include <array>
@@ -31,51 +31,9 @@ namespace disc
       return std::max(1, static_cast<int>(std::lround(mm / spacing)));
     }
 
-    // Sums over the window [i - r, i + r] along `axis` (clipped at the grid), in place, from
-    // prefix sums built a plane (or row) at a time: every inner loop runs along memory.
-    void BoxSumAlong(std::vector<double>& values, std::vector<double>& prefix, const std::array<int, 3>& size,
-                     int axis, int r)
-    {
-      const size_t stride = axis == 0 ? 1 : axis == 1 ? size[0] : static_cast<size_t>(size[0]) * size[1];
-      const int n = size[axis];
-      const size_t block = stride * n;
-      prefix = values;
-      for (size_t base = 0; base < values.size(); base += block)
-      {
-        for (int i = 1; i < n; i++)
-        {
-          double* row = &prefix[base + i * stride];
-          const double* previous = row - stride;
-          for (size_t c = 0; c < stride; c++)
-          {
-            row[c] += previous[c];
-          }
-        }
-        for (int i = 0; i < n; i++)
-        {
-          double* out = &values[base + i * stride];
-          const double* high = &prefix[base + std::min(n - 1, i + r) * stride];
-          const int low = i - r - 1;
-          for (size_t c = 0; c < stride; c++)
-          {
-            out[c] = low >= 0 ? high[c] - prefix[base + low * stride + c] : high[c];
-          }
-        }
-      }
-    }
-
-    void BoxSum(std::vector<double>& values, const std::array<int, 3>& size, const std::array<int, 3>& radius)
-    {
-      std::vector<double> prefix;
-      for (int a = 0; a < 3; a++)
-      {
-        BoxSumAlong(values, prefix, size, a, radius[a]);
-      }
-    }
-
     // Local correlation of the fixed image with each moving image at every voxel (windows of
-    // `radius`), and the fixed image's local variance. The box sums (three for the fixed image,
-    // three per moving one) run in parallel.
+    // `radius`), and the fixed image's local variance, from box sums (three for the fixed
+    // image, three per moving one).
     struct LocalCorrelations
     {
       std::vector<double> fixedVariance;
@@ -102,8 +60,12 @@ namespace disc
         }
       }
       const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-      ParallelForDynamic(static_cast<int64_t>(sums.size()), threads,
-                         [&](int64_t s) { BoxSum(sums[s], fixed.geometry.size, radius); });
+      std::vector<double> boxed(n), scratch(n);
+      for (auto& sum : sums)
+      {
+        BoxSum3D(sum, boxed, scratch, fixed.geometry.size, radius, threads);
+        std::swap(sum, boxed);
+      }
       LocalCorrelations out{std::vector<double>(n), std::vector<std::vector<double>>(moving.size(), std::vector<double>(n))};
       for (size_t v = 0; v < n; v++)
       {
