@@ -73,6 +73,7 @@ namespace disc
     fullMoving_ = moving.voxels;
     fullValid_ = valid.voxels;
     level_ = CpuLevel();
+    spareFull_ = CpuLevel();
   }
 
   std::array<double, 2> CpuBackend::ValidMeans()
@@ -100,7 +101,7 @@ namespace disc
 
   double CpuBackend::MedianPatchRatio(const std::array<int, 3>& patchRadius)
   {
-    CpuLevel full;
+    CpuLevel& full = spareFull_;
     Allocate(full, fullGrid_, 1);
     DownsampleToLevel(fullGrid_, fullFixed_, fullMoving_, fullValid_, full, threads_);
     full.warped = full.moving;
@@ -130,7 +131,9 @@ namespace disc
   void CpuBackend::BeginLevel(const Geometry& grid, int shrink)
   {
     CpuLevel previous = std::move(level_);
-    level_ = CpuLevel();
+    const bool reuse = shrink == 1 && spareFull_.voxels == grid.VoxelCount();
+    level_ = reuse ? std::move(spareFull_) : CpuLevel();
+    spareFull_ = CpuLevel();
     Allocate(level_, grid, shrink);
     DownsampleToLevel(fullGrid_, fullFixed_, fullMoving_, fullValid_, level_, threads_);
     if (previous.voxels > 0)

@@ -36,5 +36,8 @@ namespace disc
     std::vector<float> fullMoving_;
     std::vector<uint8_t> fullValid_;
     CpuLevel level_;
+    // The full-resolution level median(a) was computed on, kept for level 0: first touches of
+    // fresh memory (page faults) cost more than the work on it.
+    CpuLevel spareFull_;
   };
 }
