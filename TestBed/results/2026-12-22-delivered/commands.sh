@@ -38,8 +38,9 @@ done
 $B/disc-report/disc-report --out $C/paper-sigma2 --case $R/phantom-seed1 --case $R/phantom-seed2 \
   --case $R/pelvic-seed3 --case $R/pancreas-seed4 --identity off --threads 2 --peers none --sigma 2
 
-# 4. Speed: the fill's candidate search (commit after 872ce55) against 872ce55 built beside it
-#    (BASE = that tree's build folder), twice each, alternating; then DISC beside elastix.
+# 4. Speed: the fill's candidate search (6efc35d; bench-fill.txt) and then the kept full-resolution
+#    level (bench-spare-level.txt) against 872ce55 built beside it (BASE = that tree's build
+#    folder), twice each, alternating; then DISC beside elastix.
 for round in 1 2; do
   for b in ${BASE:-/work/base-tree/build} build; do
     $b/Tools/disc-bench/disc-bench --sizes 256x256x68 --no-cuda --threads 2 --repeat 1
