@@ -48,3 +48,4 @@ for round in 1 2; do
 done
 $B/disc-report/disc-report --out $C/elastix-timing --case $R/phantom-seed1 --case $R/phantom-seed2 --peers elastix \
   --identity off --threads 2
+# (elastix-timing-2/: the same command after the kept full-resolution level.)
