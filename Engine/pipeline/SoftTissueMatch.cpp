@@ -4,6 +4,7 @@
 #include "IndexBox.h"
 #include "MaskErosion.h"
 #include "PointwiseMath.h"
+#include "Resampling.h"
 #include "backends/cpu/CpuSeparable.h"
 
 #include <algorithm>
@@ -85,31 +86,19 @@ namespace disc
       return out;
     }
 
-    // The CT at transform(x) for every voxel x of `grid` (trilinear), and where that lies inside the
-    // CT's extent.
-    struct Sampled
+    // The CT at transform(x) for every voxel x of `grid`, trilinear (ITK's resampler costs more
+    // than the whole comparison on this grid).
+    Image SampleCt(const Image& ct, const Geometry& grid, const RigidTransform& transform)
     {
-      Image ct;
-      Mask covered;
-    };
-    Sampled SampleCt(const Image& ct, const Geometry& grid, const RigidTransform& transform)
-    {
-      Sampled out{Image(grid), Mask(grid, 0)};
+      Image out(grid);
       const auto& n = ct.geometry.size;
       for (int k = 0; k < grid.size[2]; k++)
         for (int j = 0; j < grid.size[1]; j++)
           for (int i = 0; i < grid.size[0]; i++)
           {
             const Vec3 c = ct.geometry.PointToIndex(transform.Apply(grid.IndexToPoint({{double(i), double(j), double(k)}})));
-            const size_t v = grid.Index(i, j, k);
-            out.ct.voxels[v] = SampleTrilinear(ct.voxels.data(), n[0], n[1], n[2], static_cast<float>(c[0]),
-                                               static_cast<float>(c[1]), static_cast<float>(c[2]));
-            bool inside = true;
-            for (int a = 0; a < 3; a++)
-            {
-              inside = inside && c[a] >= -0.5 && c[a] <= n[a] - 0.5;
-            }
-            out.covered.voxels[v] = inside ? 1 : 0;
+            out.At(i, j, k) = SampleTrilinear(ct.voxels.data(), n[0], n[1], n[2], static_cast<float>(c[0]),
+                                              static_cast<float>(c[1]), static_cast<float>(c[2]));
           }
       return out;
     }
@@ -139,11 +128,14 @@ namespace disc
     // Windows wholly inside the region (one that reaches padding matches nothing).
     const Mask inRegion = ErodeBox(InPlaneBlocksAllSet(Crop(region, box), f), radius);
 
-    const Sampled delivered = SampleCt(ct, grid, RigidTransform());
-    const Sampled moved = SampleCt(ct, grid, rigid);
-    const Mask softDelivered = FarFromBone(delivered.ct, radius);
-    const Mask softRigid = FarFromBone(moved.ct, radius);
-    const LocalCorrelations local = Correlate(fixed, {&delivered.ct, &moved.ct}, radius);
+    const RigidTransform identity;
+    const Image delivered = SampleCt(ct, grid, identity);
+    const Image moved = SampleCt(ct, grid, rigid);
+    const Mask coveredDelivered = CoverageMask(ct.geometry, grid, identity);
+    const Mask coveredRigid = CoverageMask(ct.geometry, grid, rigid);
+    const Mask softDelivered = FarFromBone(delivered, radius);
+    const Mask softRigid = FarFromBone(moved, radius);
+    const LocalCorrelations local = Correlate(fixed, {&delivered, &moved}, radius);
     const std::vector<double>& cbctVariance = local.fixedVariance;
     const std::vector<double>& nccDelivered = local.correlation[0];
     const std::vector<double>& nccRigid = local.correlation[1];
@@ -151,7 +143,7 @@ namespace disc
     std::vector<size_t> candidates;
     for (size_t v = 0; v < inRegion.voxels.size(); v++)
     {
-      if (inRegion.voxels[v] && delivered.covered.voxels[v] && moved.covered.voxels[v] && softDelivered.voxels[v] &&
+      if (inRegion.voxels[v] && coveredDelivered.voxels[v] && coveredRigid.voxels[v] && softDelivered.voxels[v] &&
           softRigid.voxels[v])
       {
         candidates.push_back(v);
