@@ -49,3 +49,6 @@ done
 $B/disc-report/disc-report --out $C/elastix-timing --case $R/phantom-seed1 --case $R/phantom-seed2 --peers elastix \
   --identity off --threads 2
 # (elastix-timing-2/: the same command after the kept full-resolution level.)
+# 5. The last version with every peer (paper-peers/).
+$B/disc-report/disc-report --out $C/paper-peers --case $R/phantom-seed1 --case $R/phantom-seed2 \
+  --case $R/pelvic-seed3 --case $R/pancreas-seed4 --identity on --threads 2
