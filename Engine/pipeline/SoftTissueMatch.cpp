@@ -5,6 +5,7 @@
 #include "MaskErosion.h"
 #include "PointwiseMath.h"
 #include "Resampling.h"
+#include "backends/cpu/CpuParallel.h"
 #include "backends/cpu/CpuSeparable.h"
 
 #include <algorithm>
@@ -27,61 +28,75 @@ namespace disc
     // structure to match.
     constexpr double kStructureVariance = 400.0;
 
+    int AllCores()
+    {
+      return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    }
+
     int Voxels(double mm, double spacing)
     {
       return std::max(1, static_cast<int>(std::lround(mm / spacing)));
     }
 
+    // The voxels of each window along one axis of n voxels, clipped to the volume.
+    std::vector<int> ClippedCounts(int n, int radius)
+    {
+      std::vector<int> counts(n);
+      for (int i = 0; i < n; i++)
+      {
+        counts[i] = std::min(i + radius, n - 1) - std::max(i - radius, 0) + 1;
+      }
+      return counts;
+    }
+
     // Local correlation of the fixed image with each moving image at every voxel (windows of
-    // `radius`), and the fixed image's local variance, from box sums (three for the fixed
-    // image, three per moving one).
+    // `radius`), and the fixed image's local variance, from local means of the images, their
+    // squares and products (box sums stored in float: a few arrays that are touched for the first
+    // time cost more here than the arithmetic).
     struct LocalCorrelations
     {
-      std::vector<double> fixedVariance;
-      std::vector<std::vector<double>> correlation;  // per moving image
+      std::vector<float> fixedVariance;
+      std::vector<std::vector<float>> correlation;  // per moving image
     };
     LocalCorrelations Correlate(const Image& fixed, const std::vector<const Image*>& moving,
                                 const std::array<int, 3>& radius)
     {
+      const std::array<int, 3>& size = fixed.geometry.size;
       const size_t n = fixed.voxels.size();
-      // sums[0..2]: count, fixed, fixed^2; then per moving image: moving, moving^2, moving x fixed.
-      std::vector<std::vector<double>> sums(3 + 3 * moving.size(), std::vector<double>(n));
-      for (size_t v = 0; v < n; v++)
+      const int threads = AllCores();
+      const std::array<std::vector<int>, 3> counts{
+        {ClippedCounts(size[0], radius[0]), ClippedCounts(size[1], radius[1]), ClippedCounts(size[2], radius[2])}};
+      std::vector<float> work(n), scratch(n);
+      // out(v) = the mean of value() over the window of v.
+      auto localMean = [&](const auto& value) {
+        std::vector<float> out(n);
+        ParallelFor(static_cast<int64_t>(n), threads, [&](int64_t v) { work[v] = value(v); });
+        BoxSum3D(work, out, scratch, size, radius, threads);
+        ParallelFor(static_cast<int64_t>(n), threads, [&](int64_t v) {
+          const int64_t i = v % size[0], j = (v / size[0]) % size[1], k = v / (int64_t(size[0]) * size[1]);
+          out[v] /= static_cast<float>(counts[0][i] * counts[1][j] * counts[2][k]);
+        });
+        return out;
+      };
+      const std::vector<float>& y = fixed.voxels;
+      const std::vector<float> meanFixed = localMean([&](int64_t v) { return y[v]; });
+      LocalCorrelations out{localMean([&](int64_t v) { return y[v] * y[v]; }), {}};
+      ParallelFor(static_cast<int64_t>(n), threads,
+                  [&](int64_t v) { out.fixedVariance[v] -= meanFixed[v] * meanFixed[v]; });
+      for (const Image* image : moving)
       {
-        const double y = fixed.voxels[v];
-        sums[0][v] = 1;
-        sums[1][v] = y;
-        sums[2][v] = y * y;
-        for (size_t m = 0; m < moving.size(); m++)
-        {
-          const double x = moving[m]->voxels[v];
-          sums[3 + 3 * m][v] = x;
-          sums[4 + 3 * m][v] = x * x;
-          sums[5 + 3 * m][v] = x * y;
-        }
-      }
-      const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-      std::vector<double> boxed(n), scratch(n);
-      for (auto& sum : sums)
-      {
-        BoxSum3D(sum, boxed, scratch, fixed.geometry.size, radius, threads);
-        std::swap(sum, boxed);
-      }
-      LocalCorrelations out{std::vector<double>(n), std::vector<std::vector<double>>(moving.size(), std::vector<double>(n))};
-      for (size_t v = 0; v < n; v++)
-      {
-        const double count = sums[0][v];
-        const double meanFixed = sums[1][v] / count;
-        const double vb = sums[2][v] / count - meanFixed * meanFixed;
-        out.fixedVariance[v] = vb;
-        for (size_t m = 0; m < moving.size(); m++)
-        {
-          const double meanMoving = sums[3 + 3 * m][v] / count;
-          const double va = sums[4 + 3 * m][v] / count - meanMoving * meanMoving;
-          const double cov = sums[5 + 3 * m][v] / count - meanMoving * meanFixed;
-          out.correlation[m][v] =
-            cov / std::sqrt((std::max(va, 0.0) + kVarianceFloor) * (std::max(vb, 0.0) + kVarianceFloor));
-        }
+        const std::vector<float>& x = image->voxels;
+        const std::vector<float> meanMoving = localMean([&](int64_t v) { return x[v]; });
+        const std::vector<float> meanSquare = localMean([&](int64_t v) { return x[v] * x[v]; });
+        std::vector<float> correlation = localMean([&](int64_t v) { return x[v] * y[v]; });
+        ParallelFor(static_cast<int64_t>(n), threads, [&](int64_t v) {
+          const double mx = meanMoving[v], my = meanFixed[v];
+          const double va = meanSquare[v] - mx * mx, vb = out.fixedVariance[v];
+          const double cov = correlation[v] - mx * my;
+          correlation[v] = static_cast<float>(
+            cov / std::sqrt((std::max(va, 0.0) + kVarianceFloor) * (std::max(vb, 0.0) + kVarianceFloor)));
+        });
+        out.correlation.push_back(std::move(correlation));
       }
       return out;
     }
@@ -92,14 +107,16 @@ namespace disc
     {
       Image out(grid);
       const auto& n = ct.geometry.size;
-      for (int k = 0; k < grid.size[2]; k++)
+      const int threads = AllCores();
+      ParallelFor(grid.size[2], threads, [&](int64_t k) {
         for (int j = 0; j < grid.size[1]; j++)
           for (int i = 0; i < grid.size[0]; i++)
           {
             const Vec3 c = ct.geometry.PointToIndex(transform.Apply(grid.IndexToPoint({{double(i), double(j), double(k)}})));
-            out.At(i, j, k) = SampleTrilinear(ct.voxels.data(), n[0], n[1], n[2], static_cast<float>(c[0]),
-                                              static_cast<float>(c[1]), static_cast<float>(c[2]));
+            out.At(i, j, int(k)) = SampleTrilinear(ct.voxels.data(), n[0], n[1], n[2], static_cast<float>(c[0]),
+                                                   static_cast<float>(c[1]), static_cast<float>(c[2]));
           }
+      });
       return out;
     }
 
@@ -117,16 +134,18 @@ namespace disc
   SoftTissueComparison CompareSoftTissueMatch(const Image& ct, const Image& cbct, const Mask& region,
                                               const RigidTransform& rigid)
   {
-    const IndexBox box = BoundingBox(region);
-    const Image cbctBox = Crop(cbct, box);
+    // The CBCT's blocks, cropped to the region's (a crop of the full-resolution CBCT would cost
+    // more than the blocks).
     const int f = Voxels(kGridSpacingMm, cbct.geometry.spacing[0]);
-    const Image fixed = InPlaneBlockMeans(cbctBox, f);
+    const Mask regionBlocks = InPlaneBlocksAllSet(region, f);
+    const IndexBox box = BoundingBox(regionBlocks);
+    const Image fixed = Crop(InPlaneBlockMeans(cbct, f), box);
     const Geometry& grid = fixed.geometry;
     const std::array<int, 3> radius{{Voxels(kWindowRadiusInPlaneMm, grid.spacing[0]),
                                      Voxels(kWindowRadiusInPlaneMm, grid.spacing[1]),
                                      Voxels(kWindowRadiusAlongSlicesMm, grid.spacing[2])}};
     // Windows wholly inside the region (one that reaches padding matches nothing).
-    const Mask inRegion = ErodeBox(InPlaneBlocksAllSet(Crop(region, box), f), radius);
+    const Mask inRegion = ErodeBox(Crop(regionBlocks, box), radius);
 
     const RigidTransform identity;
     const Image delivered = SampleCt(ct, grid, identity);
@@ -136,9 +155,9 @@ namespace disc
     const Mask softDelivered = FarFromBone(delivered, radius);
     const Mask softRigid = FarFromBone(moved, radius);
     const LocalCorrelations local = Correlate(fixed, {&delivered, &moved}, radius);
-    const std::vector<double>& cbctVariance = local.fixedVariance;
-    const std::vector<double>& nccDelivered = local.correlation[0];
-    const std::vector<double>& nccRigid = local.correlation[1];
+    const std::vector<float>& cbctVariance = local.fixedVariance;
+    const std::vector<float>& nccDelivered = local.correlation[0];
+    const std::vector<float>& nccRigid = local.correlation[1];
 
     std::vector<size_t> candidates;
     for (size_t v = 0; v < inRegion.voxels.size(); v++)

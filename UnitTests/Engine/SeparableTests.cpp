@@ -28,24 +28,42 @@ namespace
   }
 }
 
+namespace
+{
+  // The box sum of random values in storage T against a brute-force sum in double.
+  template <typename T>
+  void ExpectBoxSumsEqualBruteForce(double tolerance)
+  {
+    const size_t n = static_cast<size_t>(kSize[0]) * kSize[1] * kSize[2];
+    const std::vector<double> values = Random(n);
+    const std::vector<T> in(values.begin(), values.end());
+    std::vector<T> out(n), scratch(n);
+    const std::array<int, 3> radius{{1, 2, 1}};
+    BoxSum3D(in, out, scratch, kSize, radius, 2);
+    for (int k = 0; k < kSize[2]; k++)
+      for (int j = 0; j < kSize[1]; j++)
+        for (int i = 0; i < kSize[0]; i++)
+        {
+          double expected = 0;
+          for (int z = std::max(0, k - radius[2]); z <= std::min(kSize[2] - 1, k + radius[2]); z++)
+            for (int y = std::max(0, j - radius[1]); y <= std::min(kSize[1] - 1, j + radius[1]); y++)
+              for (int x = std::max(0, i - radius[0]); x <= std::min(kSize[0] - 1, i + radius[0]); x++)
+                expected += static_cast<double>(in[At(x, y, z)]);
+          ASSERT_NEAR(out[At(i, j, k)], expected, tolerance) << i << "," << j << "," << k;
+        }
+  }
+}
+
 TEST(BoxSum3D, EqualsBruteForceWithClippedBorders)
 {
-  const size_t n = static_cast<size_t>(kSize[0]) * kSize[1] * kSize[2];
-  const std::vector<double> in = Random(n);
-  std::vector<double> out(n), scratch(n);
-  const std::array<int, 3> radius{{1, 2, 1}};
-  BoxSum3D(in, out, scratch, kSize, radius, 2);
-  for (int k = 0; k < kSize[2]; k++)
-    for (int j = 0; j < kSize[1]; j++)
-      for (int i = 0; i < kSize[0]; i++)
-      {
-        double expected = 0;
-        for (int z = std::max(0, k - radius[2]); z <= std::min(kSize[2] - 1, k + radius[2]); z++)
-          for (int y = std::max(0, j - radius[1]); y <= std::min(kSize[1] - 1, j + radius[1]); y++)
-            for (int x = std::max(0, i - radius[0]); x <= std::min(kSize[0] - 1, i + radius[0]); x++)
-              expected += in[At(x, y, z)];
-        ASSERT_NEAR(out[At(i, j, k)], expected, 1e-9) << i << "," << j << "," << k;
-      }
+  ExpectBoxSumsEqualBruteForce<double>(1e-9);
+}
+
+// In float storage each of the three passes rounds what it stores: sums of up to 45 values of
+// +-1000 (below 2^16, a float step of at most 2^-8) stay within a few steps.
+TEST(BoxSum3D, InFloatStorageRoundsOnlyWhatIsStored)
+{
+  ExpectBoxSumsEqualBruteForce<float>(0.02);
 }
 
 TEST(ConvolveAlongAxis, EqualsBruteForceWithClampedBorders)

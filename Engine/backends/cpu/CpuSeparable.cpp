@@ -46,8 +46,9 @@ namespace disc
     }
   }
 
-  void BoxSumAlongAxis(const double* in, double* out, const std::array<int, 3>& size, int axis,
-                       int radius, int threads)
+  template <typename T>
+  void BoxSumAlongAxis(const T* in, T* out, const std::array<int, 3>& size, int axis, int radius,
+                       int threads)
   {
     const Layout layout = LayoutAlong(size, axis);
     const long n = static_cast<long>(layout.length);
@@ -56,7 +57,7 @@ namespace disc
       std::fill(running, running + width, 0.0);
       for (long a = 0; a <= std::min<long>(radius, n - 1); a++)
       {
-        const double* line = in + base + a * stride;
+        const T* line = in + base + a * stride;
         for (size_t c = 0; c < width; c++)
         {
           running[c] += line[c];
@@ -64,11 +65,11 @@ namespace disc
       }
       for (long a = 0; a < n; a++)
       {
-        double* target = out + base + a * stride;
+        T* target = out + base + a * stride;
         std::copy(running, running + width, target);
         if (a + radius + 1 < n)
         {
-          const double* entering = in + base + (a + radius + 1) * stride;
+          const T* entering = in + base + (a + radius + 1) * stride;
           for (size_t c = 0; c < width; c++)
           {
             running[c] += entering[c];
@@ -76,7 +77,7 @@ namespace disc
         }
         if (a - radius >= 0)
         {
-          const double* leaving = in + base + (a - radius) * stride;
+          const T* leaving = in + base + (a - radius) * stride;
           for (size_t c = 0; c < width; c++)
           {
             running[c] -= leaving[c];
@@ -86,14 +87,21 @@ namespace disc
     });
   }
 
-  void BoxSum3D(const std::vector<double>& in, std::vector<double>& out,
-                std::vector<double>& scratch, const std::array<int, 3>& size,
-                const std::array<int, 3>& radius, int threads)
+  template <typename T>
+  void BoxSum3D(const std::vector<T>& in, std::vector<T>& out, std::vector<T>& scratch,
+                const std::array<int, 3>& size, const std::array<int, 3>& radius, int threads)
   {
     BoxSumAlongAxis(in.data(), out.data(), size, 0, radius[0], threads);
     BoxSumAlongAxis(out.data(), scratch.data(), size, 1, radius[1], threads);
     BoxSumAlongAxis(scratch.data(), out.data(), size, 2, radius[2], threads);
   }
+
+  template void BoxSumAlongAxis(const double*, double*, const std::array<int, 3>&, int, int, int);
+  template void BoxSumAlongAxis(const float*, float*, const std::array<int, 3>&, int, int, int);
+  template void BoxSum3D(const std::vector<double>&, std::vector<double>&, std::vector<double>&,
+                         const std::array<int, 3>&, const std::array<int, 3>&, int);
+  template void BoxSum3D(const std::vector<float>&, std::vector<float>&, std::vector<float>&,
+                         const std::array<int, 3>&, const std::array<int, 3>&, int);
 
   void ConvolveAlongAxis(const float* in, float* out, const std::array<int, 3>& size, int axis,
                          const std::vector<float>& kernel, int threads)

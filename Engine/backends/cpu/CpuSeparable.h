@@ -8,14 +8,16 @@
 
 namespace disc
 {
-  // out(x) = sum of in over [x - radius, x + radius] along `axis`, clipped to the volume.
-  void BoxSumAlongAxis(const double* in, double* out, const std::array<int, 3>& size, int axis,
-                       int radius, int threads);
+  // out(x) = sum of in over [x - radius, x + radius] along `axis`, clipped to the volume. T is
+  // double or float; the running sums are double either way, so float only rounds what is stored.
+  template <typename T>
+  void BoxSumAlongAxis(const T* in, T* out, const std::array<int, 3>& size, int axis, int radius,
+                       int threads);
 
   // The 3-D box sum of `in` into `out`, through `scratch` (all of the volume's size).
-  void BoxSum3D(const std::vector<double>& in, std::vector<double>& out,
-                std::vector<double>& scratch, const std::array<int, 3>& size,
-                const std::array<int, 3>& radius, int threads);
+  template <typename T>
+  void BoxSum3D(const std::vector<T>& in, std::vector<T>& out, std::vector<T>& scratch,
+                const std::array<int, 3>& size, const std::array<int, 3>& radius, int threads);
 
   // out(x) = sum_t kernel[t] in(clamp(x + t - r)) along `axis`, r = kernel.size() / 2.
   void ConvolveAlongAxis(const float* in, float* out, const std::array<int, 3>& size, int axis,
