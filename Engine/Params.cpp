@@ -56,6 +56,8 @@ namespace disc
     p.smoothingSigma = 1.5;
     p.intensityDifferenceThreshold = 0.0;
     p.hu0Floor = 0.0;
+    p.aMinFactor = 0.5;
+    p.aMaxFactor = 1.5;
     p.ctBlurMm = 0.0;
     p.fovMarginMm = 0.0;
     p.stopRelative = 0.0;

@@ -107,8 +107,13 @@ namespace disc
     double hu0Floor = 50.0;  // keeps HU0 usable when the CBCT has no global offset
     double aMin = NAN;
     double aMax = NAN;
-    double aMinFactor = 0.5;
-    double aMaxFactor = 1.5;
+    // 0.1 / 2 rather than the published 0.5 / 1.5: a low a is a flat CT patch under CBCT noise,
+    // whose correction flattens the noise rather than inventing structure, and the published
+    // range masked 80% of the valid voxels on the physics phantoms for that reason alone. Lower
+    // field error and identity drift on every paper-size case measured; an a_max of 3-4 helped
+    // the real-CT anatomies further but not the phantoms (TestBed/results/2026-12-22-a-range).
+    double aMinFactor = 0.1;
+    double aMaxFactor = 2.0;
 
     // CBCT voxels equal to the padding value, connected to the slice border, are outside the
     // reconstructed field of view. NaN = the volume's minimum.
@@ -135,7 +140,8 @@ namespace disc
   };
 
   // The method as published and as first implemented here: field smoothing 1.5 voxels, a force
-  // at every intensity difference, HU0 = 2|dHU| with no floor, the CT at its own resolution,
+  // at every intensity difference, HU0 = 2|dHU| with no floor, a in [0.5, 1.5] x median(a),
+  // the CT at its own resolution,
   // the force up to the field of view's edge, the published stopping rule alone.
   // The defaults differ where measurement on simulated CBCTs said so (TestBed/results/).
   RegistrationParams PaperParams();

@@ -53,9 +53,14 @@ TEST(Registration, RecoversAKnownDeformationWithIdenticalIntensities)
 {
   const SyntheticPair& pair = IdenticalIntensities();
   const double before = MeanFieldError(DisplacementField(pair.ct.geometry), pair.truth, pair.body);
-  // The truth varies over half the 48-voxel grid: lighter smoothing than the default.
+  // The truth varies over half the 48-voxel grid: lighter smoothing than the default. Without
+  // noise, the default a_min (0.1 x median(a)) lets the correction take up part of the last
+  // misalignment (0.72 mm against 0.55 mm with the published range, measured): the published
+  // range here, the defaults on the noisy pairs below.
   RegistrationParams params;
   params.smoothingSigma = 1.5;
+  params.aMinFactor = 0.5;
+  params.aMaxFactor = 1.5;
   for (Mode mode : {Mode::Demons, Mode::Disc})
   {
     const RegistrationResult r = Register(pair, mode, params);
@@ -84,8 +89,9 @@ TEST(Registration, DiscRecoversTheDeformationUnderBiasAndCorrectsTheCbct)
   EXPECT_LT(disc.deltaHU, 0);  // the mean shift undoes part of the offset
   EXPECT_GT(disc.medianA, 0.6);
   EXPECT_LT(disc.medianA, 1.4);
-  EXPECT_DOUBLE_EQ(disc.aMin, 0.5 * disc.medianA);
-  EXPECT_DOUBLE_EQ(disc.aMax, 1.5 * disc.medianA);
+  const RegistrationParams defaults;
+  EXPECT_DOUBLE_EQ(disc.aMin, defaults.aMinFactor * disc.medianA);
+  EXPECT_DOUBLE_EQ(disc.aMax, defaults.aMaxFactor * disc.medianA);
   EXPECT_DOUBLE_EQ(disc.hu0, std::max(2 * std::abs(disc.deltaHU), 50.0));
 }
 

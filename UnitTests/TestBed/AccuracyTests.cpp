@@ -23,15 +23,15 @@ namespace
     return c;
   }
 
-  // Measured on 2026-12-18 with StopRelative 0.2 and FovMargin 10 (disc-report --size small
-  // --seeds 1, engine defaults, CPU; TestBed/results/2026-12-18-stopping); the engine is not
-  // bit-reproducible, hence the margins. With the published stopping rule alone this case measured
-  // 3.59 / 6.07 mm and moved 1.63 mm on the identity, and without FovMargin 4.16 / 7.86 mm and
-  // 4.89 mm. The identity bound guards against the drift; the goal of issue 14 (< 0.3 mm) is below
-  // today's value.
-  const double kMeasuredMeanMm = 2.10, kMeanBoundMm = 2.6;
-  const double kMeasuredP95Mm = 4.21, kP95BoundMm = 5.2;
-  const double kMeasuredIdentityMm = 1.21, kIdentityBoundMm = 1.7;
+  // Measured on 2026-12-22 with a in [0.1, 2] x median(a) (disc-report --size small --seeds 1,
+  // engine defaults, CPU; TestBed/results/2026-12-22-a-range); the engine is not
+  // bit-reproducible, hence the margins. With the published range it measured 2.10 / 4.21 mm and
+  // moved 1.13 mm on the identity (2026-12-22-delivered), with the published stopping rule alone
+  // 3.59 / 6.07 mm and 1.63 mm, and without FovMargin 4.16 / 7.86 mm and 4.89 mm. The identity
+  // bound guards against the drift; the goal of issue 14 (< 0.3 mm) is below today's value.
+  const double kMeasuredMeanMm = 2.04, kMeanBoundMm = 2.5;
+  const double kMeasuredP95Mm = 3.88, kP95BoundMm = 4.8;
+  const double kMeasuredIdentityMm = 1.19, kIdentityBoundMm = 1.7;
 
   // The field alone, DISC on the CPU, from `ct` to the case's CBCT.
   CaseResult RegisterOnCpu(const SyntheticCase& c, const Image& ct)
