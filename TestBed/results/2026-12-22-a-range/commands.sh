@@ -40,3 +40,4 @@ for c in phantom-seed1 phantom-seed2; do
   $B/disc-register/disc-register --ct $R/$c/ct.mha --cbct $R/$c/cbct.mha --out $C/q-$c --device cpu \
     --max-iterations 1 --levels 1 2>&1 | grep -E "^rigid:|soft-tissue|seconds"
 done
+$B/disc-bench/disc-bench --pipeline --seeds 2 --pipeline-deformable
