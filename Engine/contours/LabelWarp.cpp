@@ -1,6 +1,7 @@
 #include "LabelWarp.h"
 
 #include "Exception.h"
+#include "backends/cpu/CpuParallel.h"
 
 #include <itkImage.h>
 #include <itkSignedMaurerDistanceMapImageFilter.h>
@@ -214,7 +215,7 @@ namespace disc
     void ForEachSlice(int firstSlice, int lastSlice, const Body& body)
     {
       const int slices = lastSlice - firstSlice + 1;
-      const int threads = std::max(1, std::min(slices, static_cast<int>(std::thread::hardware_concurrency())));
+      const int threads = std::max(1, std::min(slices, HardwareThreads()));
       std::vector<std::thread> workers;
       for (int t = 0; t < threads; t++)
       {

@@ -1,10 +1,10 @@
 #include "ResolutionMatch.h"
 
 #include "GaussianKernel.h"
+#include "backends/cpu/CpuParallel.h"
 #include "backends/cpu/CpuSeparable.h"
 
 #include <algorithm>
-#include <thread>
 
 namespace disc
 {
@@ -15,7 +15,7 @@ namespace disc
     {
       return blurred;
     }
-    const int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+    const int threads = HardwareThreads();
     Image scratch = ct;
     for (int axis = 0; axis < 3; axis++)
     {

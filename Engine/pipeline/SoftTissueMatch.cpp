@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <array>
-#include <thread>
 #include <vector>
 
 namespace disc
@@ -27,11 +26,6 @@ namespace disc
     // A CBCT window with less variance than this (HU^2, a standard deviation of 20 HU) has no
     // structure to match.
     constexpr double kStructureVariance = 400.0;
-
-    int AllCores()
-    {
-      return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    }
 
     int Voxels(double mm, double spacing)
     {
@@ -63,7 +57,7 @@ namespace disc
     {
       const std::array<int, 3>& size = fixed.geometry.size;
       const size_t n = fixed.voxels.size();
-      const int threads = AllCores();
+      const int threads = HardwareThreads();
       const std::array<std::vector<int>, 3> counts{
         {ClippedCounts(size[0], radius[0]), ClippedCounts(size[1], radius[1]), ClippedCounts(size[2], radius[2])}};
       std::vector<float> work(n), scratch(n);
@@ -107,7 +101,7 @@ namespace disc
     {
       Image out(grid);
       const auto& n = ct.geometry.size;
-      const int threads = AllCores();
+      const int threads = HardwareThreads();
       ParallelFor(grid.size[2], threads, [&](int64_t k) {
         for (int j = 0; j < grid.size[1]; j++)
           for (int i = 0; i < grid.size[0]; i++)

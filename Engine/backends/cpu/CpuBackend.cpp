@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <thread>
 #include <utility>
 
 namespace disc
@@ -52,7 +51,7 @@ namespace disc
   }
 
   CpuBackend::CpuBackend(int threads) :
-    threads_(threads > 0 ? threads : std::max(1u, std::thread::hardware_concurrency()))
+    threads_(threads > 0 ? threads : HardwareThreads())
   {
   }
 

@@ -1,9 +1,17 @@
 #pragma once
 // Parallel loops of the CPU back end (OpenMP when the compiler has it, else serial).
+#include <algorithm>
 #include <cstdint>
+#include <thread>
 
 namespace disc
 {
+  // Threads when no count is given: the hardware's, at least one.
+  inline int HardwareThreads()
+  {
+    return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  }
+
   template <typename Body>
   void ParallelFor(int64_t count, int threads, const Body& body)
   {
