@@ -24,12 +24,13 @@ namespace disc
     {
       throw Exception(ErrorKind::BadInput, "no voxel of the image lies inside its mask");
     }
-    auto at = [&](double q) {
-      const size_t k = static_cast<size_t>(q * static_cast<double>(sample.size() - 1));
-      std::nth_element(sample.begin(), sample.begin() + k, sample.end());
-      return sample[k];
-    };
-    return {{at(low), at(high)}};
+    const size_t k0 = static_cast<size_t>(low * static_cast<double>(sample.size() - 1));
+    const size_t k1 = static_cast<size_t>(high * static_cast<double>(sample.size() - 1));
+    std::nth_element(sample.begin(), sample.begin() + k0, sample.end());
+    const float lower = sample[k0];
+    // Everything after k0 is at least `lower`: the higher quantile lies among those.
+    std::nth_element(sample.begin() + k0, sample.begin() + k1, sample.end());
+    return {{lower, sample[k1]}};
   }
 
   Vec3 WeightedCentroid(const Image& image, const Mask* mask, float low, float high)

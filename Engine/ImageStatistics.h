@@ -6,7 +6,7 @@
 
 namespace disc
 {
-  // The intensities at the given quantiles (0..1) over the voxels of `mask` (all when null),
+  // The intensities at the quantiles low <= high (0..1) over the voxels of `mask` (all when null),
   // from a regular subsample of at most about a million voxels.
   std::array<float, 2> IntensityQuantiles(const Image& image, const Mask* mask, double low, double high);
 

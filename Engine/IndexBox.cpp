@@ -1,31 +1,57 @@
 #include "IndexBox.h"
 
 #include <algorithm>
+#include <vector>
 
 namespace disc
 {
   IndexBox BoundingBox(const Mask& mask)
   {
+    // Each slice's box from the first and last set voxel of its rows, slices in parallel.
     const Geometry& g = mask.geometry;
+    std::vector<IndexBox> slices(static_cast<size_t>(g.size[2]));
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < g.size[2]; k++)
+    {
+      IndexBox& box = slices[k];
+      box.first = {{g.size[0], g.size[1], k}};
+      box.last = {{-1, -1, -1}};
+      for (int j = 0; j < g.size[1]; j++)
+      {
+        const uint8_t* row = &mask.voxels[g.Index(0, j, k)];
+        int first = 0, last = g.size[0] - 1;
+        while (first <= last && !row[first])
+        {
+          first++;
+        }
+        if (first > last)
+        {
+          continue;
+        }
+        while (!row[last])
+        {
+          last--;
+        }
+        box.first[0] = std::min(box.first[0], first);
+        box.last[0] = std::max(box.last[0], last);
+        box.first[1] = std::min(box.first[1], j);
+        box.last[1] = j;
+        box.last[2] = k;
+      }
+    }
     IndexBox box;
     box.first = g.size;
     box.last = {{-1, -1, -1}};
-    for (int k = 0; k < g.size[2]; k++)
+    for (const IndexBox& slice : slices)
     {
-      for (int j = 0; j < g.size[1]; j++)
+      if (slice.last[2] < 0)
       {
-        for (int i = 0; i < g.size[0]; i++)
-        {
-          if (mask.At(i, j, k))
-          {
-            const int index[3] = {i, j, k};
-            for (int a = 0; a < 3; a++)
-            {
-              box.first[a] = std::min(box.first[a], index[a]);
-              box.last[a] = std::max(box.last[a], index[a]);
-            }
-          }
-        }
+        continue;
+      }
+      for (int a = 0; a < 3; a++)
+      {
+        box.first[a] = std::min(box.first[a], slice.first[a]);
+        box.last[a] = std::max(box.last[a], slice.last[a]);
       }
     }
     if (box.last[0] < 0)
@@ -45,14 +71,13 @@ namespace disc
       g.size[a] = box.last[a] - box.first[a] + 1;
     }
     Volume<T> out(g);
+#pragma omp parallel for schedule(static)
     for (int k = 0; k < g.size[2]; k++)
     {
       for (int j = 0; j < g.size[1]; j++)
       {
-        for (int i = 0; i < g.size[0]; i++)
-        {
-          out.At(i, j, k) = volume.At(i + box.first[0], j + box.first[1], k + box.first[2]);
-        }
+        const T* row = &volume.voxels[volume.geometry.Index(box.first[0], j + box.first[1], k + box.first[2])];
+        std::copy(row, row + g.size[0], &out.voxels[g.Index(0, j, k)]);
       }
     }
     return out;

@@ -126,7 +126,7 @@ namespace disc
 
       RigidResult result;
       const ItkImage::Pointer coarseFixed = Shrunk(fixed, ShrinkOfLevel(0, levels));
-      const Vec3 centre = RotationCentre(inputs);
+      const Vec3& centre = inputs.rotationCentre;
       const Vec3 translation = ChooseStartTranslation(
         inputs,
         [&](const Vec3& t) {

@@ -308,7 +308,7 @@ namespace disc
 
     RigidResult RegisterOnPyramid(const Inputs& inputs, const RigidParams& params, const RunContext& context)
     {
-      const Vec3 centre = RotationCentre(inputs);
+      const Vec3& centre = inputs.rotationCentre;
       const std::vector<Level> levels = MakeLevels(inputs, params, centre);
       // Progress weighs each level by its samples.
       std::vector<double> levelWeight;

@@ -90,17 +90,14 @@ namespace disc
       inputs.moving = &moving;
       inputs.fixedWindow = IntensityQuantiles(inputs.fixed, inputs.mask, kLowQuantile, kHighQuantile);
       inputs.movingWindow = IntensityQuantiles(moving, nullptr, kLowQuantile, kHighQuantile);
-    }
-
-    Vec3 RotationCentre(const Inputs& inputs)
-    {
-      return WeightedCentroid(inputs.fixed, inputs.mask, inputs.fixedWindow[0], inputs.fixedWindow[1]);
+      inputs.rotationCentre =
+        WeightedCentroid(inputs.fixed, inputs.mask, inputs.fixedWindow[0], inputs.fixedWindow[1]);
     }
 
     Vec3 ChooseStartTranslation(const Inputs& inputs, const StartMetric& metric,
                                 const RunContext& context, std::string& initialization)
     {
-      const Vec3 fixedCentroid = RotationCentre(inputs);
+      const Vec3& fixedCentroid = inputs.rotationCentre;
       const Vec3 movingCentroid =
         WeightedCentroid(*inputs.moving, nullptr, inputs.movingWindow[0], inputs.movingWindow[1]);
       struct Candidate

@@ -27,7 +27,8 @@ namespace disc
     using Window = std::array<float, 2>;
 
     // The fixed image cropped to its mask's bounding box (a CBCT's field of view may fill a
-    // small part of its grid), the moving image, and the windows both are clamped to.
+    // small part of its grid), the moving image, the windows both are clamped to, and the
+    // rotation centre of every start: the fixed image's body centroid.
     struct Inputs
     {
       Image fixed;
@@ -36,6 +37,7 @@ namespace disc
       const Image* moving = nullptr;
       Window fixedWindow{};
       Window movingWindow{};
+      Vec3 rotationCentre{};
     };
     void PrepareInputs(const Image& fixed, const Mask* fixedMask, const Image& moving, Inputs& inputs);
 
@@ -51,9 +53,6 @@ namespace disc
     // throws BadInput when no start can be evaluated.
     Vec3 ChooseStartTranslation(const Inputs& inputs, const StartMetric& metric,
                                 const RunContext& context, std::string& initialization);
-
-    // The rotation centre of every start: the fixed image's body centroid.
-    Vec3 RotationCentre(const Inputs& inputs);
 
     Transform::Pointer StartingTransform(const Vec3& centre, const Vec3& translation);
     RigidTransform FromItkTransform(const Transform& transform);

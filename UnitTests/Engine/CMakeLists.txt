@@ -10,6 +10,8 @@ add_executable(disc-engine-tests
   RunContextTests.cpp
   ImageSimilarityTests.cpp
   InPlaneBlocksTests.cpp
+  IndexBoxTests.cpp
+  ImageStatisticsTests.cpp
   SyntheticPair.cpp
 )
 target_include_directories(disc-engine-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
