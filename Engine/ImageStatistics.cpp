@@ -7,17 +7,22 @@
 
 namespace disc
 {
-  std::array<float, 2> IntensityQuantiles(const Image& image, const Mask* mask, double low, double high)
+  std::array<float, 2> IntensityQuantiles(const Image& image, const IndexBox& box, const Mask* mask, double low,
+                                          double high)
   {
-    const size_t count = image.voxels.size();
+    const Geometry grid = BoxGeometry(image.geometry, box);
+    const size_t count = grid.VoxelCount();
     const size_t stride = std::max<size_t>(1, count / 1000000);
+    const size_t row = static_cast<size_t>(grid.size[0]), slice = row * grid.size[1];
     std::vector<float> sample;
     sample.reserve(count / stride + 1);
-    for (size_t i = 0; i < count; i += stride)
+    for (size_t v = 0; v < count; v += stride)
     {
-      if (!mask || mask->voxels[i])
+      if (!mask || mask->voxels[v])
       {
-        sample.push_back(image.voxels[i]);
+        const int i = static_cast<int>(v % row), j = static_cast<int>(v / row % grid.size[1]);
+        const int k = static_cast<int>(v / slice);
+        sample.push_back(image.At(i + box.first[0], j + box.first[1], k + box.first[2]));
       }
     }
     if (sample.empty())
@@ -33,39 +38,48 @@ namespace disc
     return {{lower, sample[k1]}};
   }
 
-  Vec3 WeightedCentroid(const Image& image, const Mask* mask, float low, float high)
+  Vec3 WeightedCentroid(const Image& image, const IndexBox& box, const Mask* mask, float low, float high)
   {
-    const Geometry& g = image.geometry;
-    double sum = 0;
-    Vec3 index{{0, 0, 0}};
-    for (int k = 0; k < g.size[2]; k++)
+    // Sums per slice, slices in parallel, added in slice order: the same centroid on any number
+    // of threads.
+    const Geometry grid = BoxGeometry(image.geometry, box);
+    std::vector<std::array<double, 4>> slices(static_cast<size_t>(grid.size[2]));  // w, w i, w j, w k
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < grid.size[2]; k++)
     {
-      for (int j = 0; j < g.size[1]; j++)
+      std::array<double, 4> sums{{0, 0, 0, 0}};
+      size_t n = grid.Index(0, 0, k);  // on the box's grid
+      for (int j = 0; j < grid.size[1]; j++)
       {
-        for (int i = 0; i < g.size[0]; i++)
+        const float* row = &image.voxels[image.geometry.Index(box.first[0], j + box.first[1], k + box.first[2])];
+        for (int i = 0; i < grid.size[0]; i++, n++)
         {
-          const size_t n = g.Index(i, j, k);
           if (mask && !mask->voxels[n])
           {
             continue;
           }
-          const double w = std::clamp(image.voxels[n] - low, 0.0f, high - low);
-          sum += w;
-          index[0] += w * i;
-          index[1] += w * j;
-          index[2] += w * k;
+          const double w = std::clamp(row[i] - low, 0.0f, high - low);
+          sums[0] += w;
+          sums[1] += w * i;
+          sums[2] += w * j;
+          sums[3] += w * k;
         }
       }
+      slices[k] = sums;
     }
-    if (!(sum > 0))
+    std::array<double, 4> total{{0, 0, 0, 0}};
+    for (const auto& sums : slices)
     {
-      return GridCentre(g);
+      for (int c = 0; c < 4; c++)
+      {
+        total[c] += sums[c];
+      }
     }
-    for (double& c : index)
+    if (!(total[0] > 0))
     {
-      c /= sum;
+      return GridCentre(grid);
     }
-    return g.IndexToPoint(index);
+    return grid.IndexToPoint({{total[1] / total[0], total[2] / total[0], total[3] / total[0]}});
   }
 
   Vec3 GridCentre(const Geometry& geometry)

@@ -54,22 +54,29 @@ namespace disc
         box.last[a] = std::max(box.last[a], slice.last[a]);
       }
     }
-    if (box.last[0] < 0)
+    return box.last[0] < 0 ? WholeBox(g) : box;
+  }
+
+  IndexBox WholeBox(const Geometry& geometry)
+  {
+    return {{{0, 0, 0}}, {{geometry.size[0] - 1, geometry.size[1] - 1, geometry.size[2] - 1}}};
+  }
+
+  Geometry BoxGeometry(const Geometry& geometry, const IndexBox& box)
+  {
+    Geometry g = geometry;
+    g.origin = geometry.IndexToPoint({{double(box.first[0]), double(box.first[1]), double(box.first[2])}});
+    for (int a = 0; a < 3; a++)
     {
-      return {{{0, 0, 0}}, {{g.size[0] - 1, g.size[1] - 1, g.size[2] - 1}}};
+      g.size[a] = box.last[a] - box.first[a] + 1;
     }
-    return box;
+    return g;
   }
 
   template <typename T>
   Volume<T> Crop(const Volume<T>& volume, const IndexBox& box)
   {
-    Geometry g = volume.geometry;
-    g.origin = volume.geometry.IndexToPoint({{double(box.first[0]), double(box.first[1]), double(box.first[2])}});
-    for (int a = 0; a < 3; a++)
-    {
-      g.size[a] = box.last[a] - box.first[a] + 1;
-    }
+    const Geometry g = BoxGeometry(volume.geometry, box);
     Volume<T> out(g);
 #pragma omp parallel for schedule(static)
     for (int k = 0; k < g.size[2]; k++)

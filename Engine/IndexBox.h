@@ -15,6 +15,10 @@ namespace disc
     std::array<int, 3> last{{0, 0, 0}};
   };
   IndexBox BoundingBox(const Mask& mask);
+  // The box of every voxel of `geometry`.
+  IndexBox WholeBox(const Geometry& geometry);
+  // The grid of the voxels of `box`, each at its LPS position.
+  Geometry BoxGeometry(const Geometry& geometry, const IndexBox& box);
   // `box` grown by `margin` voxels on every side, within `geometry`.
   IndexBox Grown(const IndexBox& box, int margin, const Geometry& geometry);
 

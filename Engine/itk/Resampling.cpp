@@ -65,6 +65,7 @@ namespace disc
   Mask CoverageMask(const Geometry& ct, const Geometry& grid, const RigidTransform& transform)
   {
     Mask mask(grid, 0);
+#pragma omp parallel for schedule(static)
     for (int k = 0; k < grid.size[2]; k++)
     {
       for (int j = 0; j < grid.size[1]; j++)

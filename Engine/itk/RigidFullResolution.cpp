@@ -74,7 +74,7 @@ namespace disc
       Method::MetricSamplingPercentageArrayType SamplingPerLevel(const Inputs& inputs, const RigidParams& params,
                                                                  const Method::ShrinkFactorsArrayType& shrinks)
       {
-        size_t maskCount = inputs.fixed.voxels.size();
+        size_t maskCount = inputs.fixedGrid.VoxelCount();
         if (inputs.mask)
         {
           maskCount = static_cast<size_t>(std::count(inputs.mask->voxels.begin(), inputs.mask->voxels.end(), 1));
@@ -113,7 +113,8 @@ namespace disc
     RigidResult RegisterFullResolution(const Inputs& inputs, const RigidParams& params,
                                        const RunContext& context)
     {
-      auto fixed = ToItk(Clamped(inputs.fixed, inputs.fixedWindow[0], inputs.fixedWindow[1]));
+      auto fixed =
+        ToItk(Clamped(Crop(*inputs.fixed, inputs.fixedBox), inputs.fixedWindow[0], inputs.fixedWindow[1]));
       auto moving = ToItk(Clamped(*inputs.moving, inputs.movingWindow[0], inputs.movingWindow[1]));
       SpatialMask::Pointer mask;
       if (inputs.mask)
@@ -169,7 +170,7 @@ namespace disc
       method->SetMetricSamplingPercentagePerLevel(SamplingPerLevel(inputs, params, shrinkFactors));
       method->MetricSamplingReinitializeSeed(kSamplingSeed);
 
-      const auto& spacing = inputs.fixed.geometry.spacing;
+      const auto& spacing = inputs.fixedGrid.spacing;
       const double minSpacing = std::min({spacing[0], spacing[1], spacing[2]});
       method->AddObserver(itk::MultiResolutionIterationEvent(), [&](const itk::EventObject&) {
         optimizer->SetMaximumStepSizeInPhysicalUnits(minSpacing * shrinkFactors[method->GetCurrentLevel()]);

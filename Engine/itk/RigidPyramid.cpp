@@ -49,12 +49,13 @@ namespace disc
         return f;
       }
 
-      // store(coarse index, sum over its block of voxel(fine index)) for every coarse voxel,
-      // coarse slices in parallel. The fine rows are read once each, in memory order (a block
-      // at a time read f[1] x f[2] strided rows per coarse voxel: most of the stage's set-up);
-      // each block still sums in the order k, j, i.
-      template <typename Voxel, typename Store>
-      void ForEachBlock(const Geometry& fine, const Geometry& coarse, const Blocks& f, const Voxel& voxel,
+      // store(coarse index, sum over its block of voxel(v)) for every coarse voxel, coarse slices
+      // in parallel, where the fine row j, k is voxel(rowStart(j, k)), voxel(rowStart(j, k) + 1),
+      // ... The fine rows are read once each, in memory order (a block at a time read f[1] x f[2]
+      // strided rows per coarse voxel: most of the stage's set-up); each block still sums in the
+      // order k, j, i.
+      template <typename RowStart, typename Voxel, typename Store>
+      void ForEachBlock(const Geometry& coarse, const Blocks& f, const RowStart& rowStart, const Voxel& voxel,
                         const Store& store)
       {
         const int width = coarse.size[0];
@@ -69,7 +70,7 @@ namespace disc
             {
               for (int j = cj * f[1]; j < (cj + 1) * f[1]; j++)
               {
-                size_t v = fine.Index(0, j, k);
+                size_t v = rowStart(j, k);
                 for (int ci = 0; ci < width; ci++)
                 {
                   double sum = sums[ci];
@@ -89,16 +90,17 @@ namespace disc
         }
       }
 
-      // Block means of the image clamped to `window`, written straight into the ITK image the
-      // metric reads.
-      ItkImage::Pointer BlockMeans(const Image& image, const Blocks& f, const Window& window)
+      // Block means of the image's part in `box` clamped to `window`, written straight into the
+      // ITK image the metric reads.
+      ItkImage::Pointer BlockMeans(const Image& image, const IndexBox& box, const Blocks& f, const Window& window)
       {
-        const Geometry coarse = BlockGeometry(image.geometry, f);
+        const Geometry coarse = BlockGeometry(BoxGeometry(image.geometry, box), f);
         ItkImage::Pointer means = NewItkImage(coarse);
         float* out = means->GetBufferPointer();
         const double inverse = 1.0 / (f[0] * f[1] * f[2]);
         ForEachBlock(
-          image.geometry, coarse, f,
+          coarse, f,
+          [&](int j, int k) { return image.geometry.Index(box.first[0], j + box.first[1], k + box.first[2]); },
           [&](size_t v) { return static_cast<double>(std::clamp(image.voxels[v], window[0], window[1])); },
           [&](size_t c, double sum) { out[c] = static_cast<float>(sum * inverse); });
         return means;
@@ -118,7 +120,8 @@ namespace disc
         std::vector<uint8_t> inside(coarse.VoxelCount(), 0);
         const double needed = kMaskedShare * f[0] * f[1] * f[2];
         ForEachBlock(
-          fine, coarse, f, [&](size_t v) { return mask->voxels[v] ? 1.0 : 0.0; },
+          coarse, f, [&](int j, int k) { return fine.Index(0, j, k); },
+          [&](size_t v) { return mask->voxels[v] ? 1.0 : 0.0; },
           [&](size_t c, double sum) { inside[c] = sum >= needed ? 1 : 0; });
         for (size_t c = 0; c < inside.size(); c++)
         {
@@ -173,12 +176,12 @@ namespace disc
         {
           Level& level = levels[l];
           level.spacingMm = params.finestSpacingMm * std::pow(2.0, params.levels - 1 - l);
-          const Blocks fixedBlocks = BlockFactors(inputs.fixed.geometry, level.spacingMm);
-          const Geometry fixedGrid = BlockGeometry(inputs.fixed.geometry, fixedBlocks);
-          level.fixed = BlockMeans(inputs.fixed, fixedBlocks, inputs.fixedWindow);
-          level.moving = BlockMeans(*inputs.moving, BlockFactors(inputs.moving->geometry, level.spacingMm),
-                                    inputs.movingWindow);
-          level.samples = DrawSamples(MaskedVoxels(inputs.mask, inputs.fixed.geometry, fixedGrid, fixedBlocks),
+          const Blocks fixedBlocks = BlockFactors(inputs.fixedGrid, level.spacingMm);
+          const Geometry fixedGrid = BlockGeometry(inputs.fixedGrid, fixedBlocks);
+          level.fixed = BlockMeans(*inputs.fixed, inputs.fixedBox, fixedBlocks, inputs.fixedWindow);
+          level.moving = BlockMeans(*inputs.moving, WholeBox(inputs.moving->geometry),
+                                    BlockFactors(inputs.moving->geometry, level.spacingMm), inputs.movingWindow);
+          level.samples = DrawSamples(MaskedVoxels(inputs.mask, inputs.fixedGrid, fixedGrid, fixedBlocks),
                                       fixedGrid, params.samplesPerLevel, centre, random, level.sampleRadius);
         }
         return levels;

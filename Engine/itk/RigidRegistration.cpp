@@ -39,8 +39,8 @@ namespace disc
       constexpr size_t kOverlapPoints = 20000;
       std::vector<Vec3> OverlapPoints(const Inputs& inputs)
       {
-        const Geometry& g = inputs.fixed.geometry;
-        const size_t count = inputs.fixed.voxels.size();
+        const Geometry& g = inputs.fixedGrid;
+        const size_t count = g.VoxelCount();
         const size_t stride = std::max<size_t>(1, count / kOverlapPoints);
         std::vector<Vec3> points;
         for (size_t v = 0; v < count; v += stride)
@@ -75,31 +75,28 @@ namespace disc
     void PrepareInputs(const Image& fixed, const Mask* fixedMask, const Image& moving, Inputs& inputs)
     {
       // Only the mask's bounding box matters: cropping saves most of the later work.
+      inputs.fixed = &fixed;
+      inputs.fixedBox = fixedMask ? BoundingBox(*fixedMask) : WholeBox(fixed.geometry);
+      inputs.fixedGrid = BoxGeometry(fixed.geometry, inputs.fixedBox);
       if (fixedMask)
       {
-        const IndexBox box = BoundingBox(*fixedMask);
-        inputs.fixed = Crop(fixed, box);
-        inputs.croppedMask = Crop(*fixedMask, box);
+        inputs.croppedMask = Crop(*fixedMask, inputs.fixedBox);
         inputs.mask = &inputs.croppedMask;
       }
-      else
-      {
-        inputs.fixed = fixed;
-        inputs.mask = nullptr;
-      }
       inputs.moving = &moving;
-      inputs.fixedWindow = IntensityQuantiles(inputs.fixed, inputs.mask, kLowQuantile, kHighQuantile);
-      inputs.movingWindow = IntensityQuantiles(moving, nullptr, kLowQuantile, kHighQuantile);
+      inputs.fixedWindow = IntensityQuantiles(fixed, inputs.fixedBox, inputs.mask, kLowQuantile, kHighQuantile);
+      inputs.movingWindow =
+        IntensityQuantiles(moving, WholeBox(moving.geometry), nullptr, kLowQuantile, kHighQuantile);
       inputs.rotationCentre =
-        WeightedCentroid(inputs.fixed, inputs.mask, inputs.fixedWindow[0], inputs.fixedWindow[1]);
+        WeightedCentroid(fixed, inputs.fixedBox, inputs.mask, inputs.fixedWindow[0], inputs.fixedWindow[1]);
     }
 
     Vec3 ChooseStartTranslation(const Inputs& inputs, const StartMetric& metric,
                                 const RunContext& context, std::string& initialization)
     {
       const Vec3& fixedCentroid = inputs.rotationCentre;
-      const Vec3 movingCentroid =
-        WeightedCentroid(*inputs.moving, nullptr, inputs.movingWindow[0], inputs.movingWindow[1]);
+      const Vec3 movingCentroid = WeightedCentroid(*inputs.moving, WholeBox(inputs.moving->geometry), nullptr,
+                                                   inputs.movingWindow[0], inputs.movingWindow[1]);
       struct Candidate
       {
         const char* name;
@@ -108,7 +105,7 @@ namespace disc
       const Candidate candidates[] = {
         {"identity", {{0, 0, 0}}},
         {"centroids", Difference(movingCentroid, fixedCentroid)},
-        {"centres", Difference(GridCentre(inputs.moving->geometry), GridCentre(inputs.fixed.geometry))}};
+        {"centres", Difference(GridCentre(inputs.moving->geometry), GridCentre(inputs.fixedGrid))}};
       // Mutual information rises as the overlap shrinks (fewer, more uniform samples): a start
       // that slides the images half apart can beat the right one. Starts are compared by MI
       // weighted by the share of the fixed image they overlap, so a start gives up overlap only

@@ -1,6 +1,7 @@
 #pragma once
 // The steps the two rigid methods share, and the two methods (private to disc_itk's
 // RigidRegistration*.cpp).
+#include "IndexBox.h"
 #include "ItkBridge.h"
 #include "RigidRegistration.h"
 
@@ -26,14 +27,17 @@ namespace disc
 
     using Window = std::array<float, 2>;
 
-    // The fixed image cropped to its mask's bounding box (a CBCT's field of view may fill a
-    // small part of its grid), the moving image, the windows both are clamped to, and the
-    // rotation centre of every start: the fixed image's body centroid.
+    // The fixed image's part in its mask's bounding box (a CBCT's field of view may fill a small
+    // part of its grid; the box is read in place, a copy would cost more than the pyramid), the
+    // moving image, the windows both are clamped to, and the rotation centre of every start: the
+    // fixed image's body centroid.
     struct Inputs
     {
-      Image fixed;
+      const Image* fixed = nullptr;
+      IndexBox fixedBox;    // the whole grid without a mask
+      Geometry fixedGrid;   // the box's voxels, each at its LPS position
       Mask croppedMask;
-      const Mask* mask = nullptr;  // &croppedMask, or null when the caller gave no mask
+      const Mask* mask = nullptr;  // &croppedMask (on fixedGrid), or null when the caller gave no mask
       const Image* moving = nullptr;
       Window fixedWindow{};
       Window movingWindow{};

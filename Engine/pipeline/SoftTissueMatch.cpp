@@ -60,29 +60,33 @@ namespace disc
       const int threads = HardwareThreads();
       const std::array<std::vector<int>, 3> counts{
         {ClippedCounts(size[0], radius[0]), ClippedCounts(size[1], radius[1]), ClippedCounts(size[2], radius[2])}};
+      std::vector<float> windowVoxels(n);
+      ParallelFor(static_cast<int64_t>(n), threads, [&](int64_t v) {
+        const int64_t i = v % size[0], j = (v / size[0]) % size[1], k = v / (int64_t(size[0]) * size[1]);
+        windowVoxels[v] = static_cast<float>(counts[0][i] * counts[1][j] * counts[2][k]);
+      });
       std::vector<float> work(n), scratch(n);
       // out(v) = the mean of value() over the window of v.
-      auto localMean = [&](const auto& value) {
-        std::vector<float> out(n);
+      auto localMean = [&](const auto& value, std::vector<float>& out) {
         ParallelFor(static_cast<int64_t>(n), threads, [&](int64_t v) { work[v] = value(v); });
         BoxSum3D(work, out, scratch, size, radius, threads);
-        ParallelFor(static_cast<int64_t>(n), threads, [&](int64_t v) {
-          const int64_t i = v % size[0], j = (v / size[0]) % size[1], k = v / (int64_t(size[0]) * size[1]);
-          out[v] /= static_cast<float>(counts[0][i] * counts[1][j] * counts[2][k]);
-        });
-        return out;
+        ParallelFor(static_cast<int64_t>(n), threads, [&](int64_t v) { out[v] /= windowVoxels[v]; });
       };
       const std::vector<float>& y = fixed.voxels;
-      const std::vector<float> meanFixed = localMean([&](int64_t v) { return y[v]; });
-      LocalCorrelations out{localMean([&](int64_t v) { return y[v] * y[v]; }), {}};
+      std::vector<float> meanFixed(n);
+      localMean([&](int64_t v) { return y[v]; }, meanFixed);
+      LocalCorrelations out{std::vector<float>(n), {}};
+      localMean([&](int64_t v) { return y[v] * y[v]; }, out.fixedVariance);
       ParallelFor(static_cast<int64_t>(n), threads,
                   [&](int64_t v) { out.fixedVariance[v] -= meanFixed[v] * meanFixed[v]; });
+      std::vector<float> meanMoving(n), meanSquare(n);  // reused for every moving image
       for (const Image* image : moving)
       {
         const std::vector<float>& x = image->voxels;
-        const std::vector<float> meanMoving = localMean([&](int64_t v) { return x[v]; });
-        const std::vector<float> meanSquare = localMean([&](int64_t v) { return x[v] * x[v]; });
-        std::vector<float> correlation = localMean([&](int64_t v) { return x[v] * y[v]; });
+        localMean([&](int64_t v) { return x[v]; }, meanMoving);
+        localMean([&](int64_t v) { return x[v] * x[v]; }, meanSquare);
+        std::vector<float> correlation(n);
+        localMean([&](int64_t v) { return x[v] * y[v]; }, correlation);
         ParallelFor(static_cast<int64_t>(n), threads, [&](int64_t v) {
           const double mx = meanMoving[v], my = meanFixed[v];
           const double va = meanSquare[v] - mx * mx, vb = out.fixedVariance[v];
