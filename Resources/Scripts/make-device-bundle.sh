@@ -17,6 +17,9 @@ cp "${tools[@]}" "$stage/"
 ldd "${tools[@]}" | awk '$3 ~ /^\// {print $3}' | sort -u |
   grep -vE '/(libc|libm|libdl|libpthread|librt|libstdc\+\+|libgcc_s|libcudart)\.so' |
   while read -r lib; do cp -L "$lib" "$stage/lib/"; done
+# DCMTK reads its data dictionary from the path it was built with (Debian's libdcmtk folder).
+mkdir -p "$stage/share"
+cp /usr/share/libdcmtk*/dicom.dic /usr/share/libdcmtk*/private.dic "$stage/share/"
 cp -r "$data/planning-ct" "$data/cbct-cb07" "$data/rtstruct-planning-ct" "$stage/data/"
 mkdir -p "$(dirname "$archive")"
 tar -C "$stage" -cf - . | xz -T0 -6 > "$archive"

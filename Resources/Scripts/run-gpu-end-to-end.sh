@@ -19,6 +19,7 @@ work=/tmp/disc-e2e
 rm -rf "$work" && mkdir -p "$work/summaries" "$out"
 tar -xJf "$archive" -C "$work" || exit 1
 export LD_LIBRARY_PATH="$work/lib:/usr/local/cuda/lib64${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+export DCMDICTPATH="$work/share/dicom.dic:$work/share/private.dic"
 report="$out/e2e.txt"
 { nvidia-smi --query-gpu=name,driver_version --format=csv,noheader; nproc; } > "$report" 2>&1
 
