@@ -16,9 +16,10 @@ namespace disc
                                                       : static_cast<size_t>(g.size[0]) * g.size[1];
       const int a1 = axis == 0 ? 1 : 0;
       const int a2 = axis == 2 ? 1 : 2;
-      std::vector<int> prefix(n + 1);
+#pragma omp parallel for schedule(static)
       for (int q = 0; q < g.size[a2]; q++)
       {
+        std::vector<int> prefix(n + 1);
         for (int p = 0; p < g.size[a1]; p++)
         {
           int index[3] = {0, 0, 0};

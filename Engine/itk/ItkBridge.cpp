@@ -1,6 +1,7 @@
 #include "ItkBridge.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <regex>
 
 namespace disc
@@ -96,10 +97,11 @@ namespace disc
   {
     auto image = Allocate<ItkField>(field.geometry);
     auto* buffer = image->GetBufferPointer();
-    const size_t count = field.geometry.VoxelCount();
-    for (size_t i = 0; i < count; i++)
+    const int64_t count = static_cast<int64_t>(field.geometry.VoxelCount());
+#pragma omp parallel for schedule(static)
+    for (int64_t i = 0; i < count; i++)
     {
-      const Vec3 lps = field.LpsAt(i);
+      const Vec3 lps = field.LpsAt(static_cast<size_t>(i));
       for (unsigned c = 0; c < 3; c++)
       {
         buffer[i][c] = static_cast<float>(lps[c]);

@@ -112,6 +112,7 @@ namespace disc
   {
     const Geometry& g = u.geometry;
     DisplacementField v(g);
+#pragma omp parallel for schedule(static)
     for (int k = 0; k < g.size[2]; k++)
     {
       for (int j = 0; j < g.size[1]; j++)

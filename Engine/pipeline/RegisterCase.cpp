@@ -211,6 +211,7 @@ namespace disc
       // The grid's faces are edges of the field of view too (a CBCT's end slices are its worst).
       Mask framed = valid;
       const auto& n = valid.geometry.size;
+#pragma omp parallel for schedule(static)
       for (int k = 0; k < n[2]; k++)
       {
         for (int j = 0; j < n[1]; j++)
