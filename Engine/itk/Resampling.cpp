@@ -2,6 +2,7 @@
 
 #include "Exception.h"
 #include "ItkBridge.h"
+#include "PointwiseMath.h"
 
 #include <itkAffineTransform.h>
 #include <itkDisplacementFieldTransform.h>
@@ -85,9 +86,35 @@ namespace disc
     return mask;
   }
 
-  Image ResampleThroughField(const Image& ct, const DisplacementField& mapping, float outside)
+  Image ResampleThroughRigidAndField(const Image& ct, const RigidTransform& rigid, const DisplacementField& u,
+                                     float outside)
   {
-    return ResampleThroughField(ct, mapping, mapping.geometry, outside);
+    const Geometry& g = u.geometry;
+    const auto& n = ct.geometry.size;
+    Image out(g);
+#pragma omp parallel for schedule(static)
+    for (int k = 0; k < g.size[2]; k++)
+    {
+      for (int j = 0; j < g.size[1]; j++)
+      {
+        for (int i = 0; i < g.size[0]; i++)
+        {
+          const size_t v = g.Index(i, j, k);
+          const Vec3 x = g.IndexToPoint({{double(i), double(j), double(k)}});
+          const Vec3 d = u.LpsAt(v);
+          const Vec3 c = ct.geometry.PointToIndex(rigid.Apply({{x[0] + d[0], x[1] + d[1], x[2] + d[2]}}));
+          bool inside = true;
+          for (int a = 0; a < 3; a++)
+          {
+            inside = inside && c[a] >= -0.5 && c[a] <= n[a] - 0.5;
+          }
+          out.voxels[v] = inside ? SampleTrilinear(ct.voxels.data(), n[0], n[1], n[2], static_cast<float>(c[0]),
+                                                   static_cast<float>(c[1]), static_cast<float>(c[2]))
+                                 : outside;
+        }
+      }
+    }
+    return out;
   }
 
   Image ResampleThroughField(const Image& ct, const DisplacementField& mapping, const Geometry& grid, float outside)

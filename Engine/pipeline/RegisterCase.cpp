@@ -336,7 +336,7 @@ namespace disc
     const Mask forceRegion = ForceRegion(result.valid, input.params.fovMarginMm, context);
     result.registration = RegisterDeformably(cbct, moving, result.valid, forceRegion, input, context);
     const float outside = *std::min_element(ct.voxels.begin(), ct.voxels.end());
-    result.deformedCt = ResampleThroughField(ct, result.CompositeField(), outside);
+    result.deformedCt = ResampleThroughRigidAndField(ct, result.rigid.transform, result.registration.field, outside);
     result.seconds.Add(Stage::Deformable, SecondsSince(step));
 
     if (input.ctStructures && !input.ctStructures->empty())

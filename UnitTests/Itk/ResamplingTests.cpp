@@ -99,14 +99,13 @@ namespace disc
         }
   }
 
-  TEST(Resampling, ThroughFieldMatchesRigidResampleAndMarksOutside)
+  TEST(Resampling, ThroughRigidAndFieldMatchesRigidResampleAndMarksOutside)
   {
     RigidTransform pose = Rotation({{0, 0, 1}}, 5);
     pose.translation = {{4, 2, 30}};
     const Geometry grid = SmallGrid();
     const Image ct = SamplePhantom(grid, {{0, 0, 0}}, RigidTransform());
-    const DisplacementField mapping = ComposeRigidAfterField(pose, DisplacementField(grid));
-    const Image viaField = ResampleThroughField(ct, mapping, -5000.0f);
+    const Image viaField = ResampleThroughRigidAndField(ct, pose, DisplacementField(grid), -5000.0f);
     const Image viaRigid = ResampleRigid(ct, grid, pose);
     const Mask coverage = CoverageMask(ct.geometry, grid, pose);
     for (size_t n = 0; n < grid.VoxelCount(); n++)
@@ -115,7 +114,47 @@ namespace disc
       {
         ASSERT_NEAR(viaField.voxels[n], viaRigid.voxels[n], 0.05) << n;
       }
+      else
+      {
+        ASSERT_EQ(viaField.voxels[n], -5000.0f) << n;
+      }
     }
     EXPECT_FLOAT_EQ(viaField.At(16, 16, 31), -5000.0f);  // 30 mm beyond the CT's top
+  }
+
+  // The direct form against ITK's resampler through the composite mapping on the same grid,
+  // with a field that varies from voxel to voxel and axes that differ from LPS.
+  TEST(Resampling, ThroughRigidAndFieldMatchesItkThroughTheComposite)
+  {
+    Geometry grid = SmallGrid();
+    grid.direction = Rotation({{1, 0, 0}}, 90).matrix;
+    grid.origin[1] = 31;  // the rotated grid spans -31 .. 31 mm on every axis, the CT only part of it
+    const Image ct = SamplePhantom(CubeGrid(44, 1.5, {{-26.25, -36.25, -22.25}}, kIdentity), {{0, 0, 0}},
+                                   RigidTransform());
+    DisplacementField u(grid);
+    for (int k = 0; k < 32; k++)
+      for (int j = 0; j < 32; j++)
+        for (int i = 0; i < 32; i++)
+        {
+          const size_t n = grid.Index(i, j, k);
+          u.axis[0][n] = static_cast<float>(3 * std::sin(0.2 * j));
+          u.axis[1][n] = static_cast<float>(-2 * std::cos(0.3 * k));
+          u.axis[2][n] = static_cast<float>(0.1 * i);
+        }
+    RigidTransform rigid = Rotation({{0, 0.6, 0.8}}, 8);
+    rigid.translation = {{6, -4, 10}};
+    const Image direct = ResampleThroughRigidAndField(ct, rigid, u, -5000.0f);
+    const Image viaItk = ResampleThroughField(ct, ComposeRigidAfterField(rigid, u), grid, -5000.0f);
+    size_t inside = 0, edges = 0;  // edges: values between the phantom's flat levels
+    for (size_t n = 0; n < grid.VoxelCount(); n++)
+    {
+      ASSERT_NEAR(direct.voxels[n], viaItk.voxels[n], 0.05) << n;
+      inside += direct.voxels[n] != -5000.0f;
+      edges += direct.voxels[n] != -5000.0f && direct.voxels[n] != std::round(direct.voxels[n]);
+    }
+    // Every part of the test is exercised: points beyond the CT, inside it, and interpolated.
+    EXPECT_GT(inside, grid.VoxelCount() / 4);
+    EXPECT_LT(inside, grid.VoxelCount());
+    EXPECT_GT(edges, grid.VoxelCount() / 50);
   }
 }

@@ -154,8 +154,8 @@ namespace disc
     in.registration = &reg;
     const ReviewVolumes v = BuildReviewVolumes(in);
     const float outside = *std::min_element(ct.voxels.begin(), ct.voxels.end());
-    const Image expected = ResampleThroughField(
-      ct, ComposeRigidAfterField(reg.RegisteredToSource(), ResampleField(reg.EngineField(), g)), outside);
+    const Image expected =
+      ResampleThroughRigidAndField(ct, reg.RegisteredToSource(), ResampleField(reg.EngineField(), g), outside);
     size_t moved = 0;
     for (size_t n = 0; n < expected.voxels.size(); n++)
     {
