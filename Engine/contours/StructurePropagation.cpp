@@ -64,9 +64,9 @@ namespace disc
     {
       const Mask ctLabel = RasterizeContours(polygons, StructureGrid(polygons, ctGrid));
       Mask cbctLabel = WarpLabel(ctLabel, field, cbctToCt, options.method);
-      if (options.imageRegion != nullptr)
+      if (options.clipRegion != nullptr)
       {
-        const ClipCount clipped = ClipLabel(cbctLabel, ErodeInPlane(*options.imageRegion));
+        const ClipCount clipped = ClipLabel(cbctLabel, *options.clipRegion);
         counts.voxelsPropagated = clipped.before;
         counts.voxelsKept = clipped.after;
       }

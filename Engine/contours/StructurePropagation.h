@@ -14,10 +14,10 @@ namespace disc
   {
     LabelWarpMethod method = LabelWarpMethod::SignedDistance;
     double minimumAreaMm2 = 1.0;  // drop re-extracted specks smaller than this
-    // CBCT voxels that hold image (its reconstructed field of view, on field.geometry); the
-    // propagated label is kept only on ErodeInPlane of it, so no contour point lies on padding or
-    // beyond the CBCT's slices. Null: no clipping.
-    const Mask* imageRegion = nullptr;
+    // Where the propagated label is kept: ErodeInPlane (RegionClipping.h) of the CBCT voxels that
+    // hold image (its reconstructed field of view, on field.geometry), so no contour point lies on
+    // padding or beyond the CBCT's slices; computed once for all structures. Null: no clipping.
+    const Mask* clipRegion = nullptr;
   };
 
   // What the propagation kept of a structure, in CBCT voxels.

@@ -5,6 +5,7 @@
 #include "FieldOfView.h"
 #include "IndexBox.h"
 #include "MaskErosion.h"
+#include "RegionClipping.h"
 #include "Resampling.h"
 #include "ResolutionMatch.h"
 #include "RigidPlausibility.h"
@@ -262,8 +263,9 @@ namespace disc
     void Propagate(const std::vector<Structure>& structures, const Geometry& ctGrid, const Mask& fov,
                    CaseResult& result, const RunContext& context)
     {
+      const Mask clipRegion = ErodeInPlane(fov);
       PropagationOptions options;
-      options.imageRegion = &fov;
+      options.clipRegion = &clipRegion;
       for (const Structure& s : structures)
       {
         context.CheckCancel();

@@ -255,8 +255,9 @@ namespace disc
     EXPECT_EQ(unclipped.voxelsPropagated, unclipped.voxelsKept);
     EXPECT_GT(ShareOfPointsOutside(whole.contours, fov), 0.2);
 
+    const Mask clipRegion = ErodeInPlane(fov);
     PropagationOptions options;
-    options.imageRegion = &fov;
+    options.clipRegion = &clipRegion;
     PropagationReport report;
     const Structure clipped = PropagateStructure(structure, CtGrid(), identity, RigidTransform(), options, &report);
     ASSERT_FALSE(clipped.contours.empty());

@@ -267,8 +267,9 @@ namespace disc
       const DisplacementField field = ReadField(argv[5]);  // composite: CBCT x -> CT x + v(x)
       const double padding = argc > 6 ? std::atof(argv[6]) : NAN;
       const Mask fov = EstimateCbctFieldOfView(cbct.image, padding);
+      const Mask clipRegion = ErodeInPlane(fov);
       PropagationOptions clipped;
-      clipped.imageRegion = &fov;
+      clipped.clipRegion = &clipRegion;
       Json::Value out(Json::arrayValue);
       for (const Structure& s : set.structures)
       {
