@@ -108,14 +108,14 @@ namespace disc
   void Paste(const Volume<T>& part, const IndexBox& box, Volume<T>& whole)
   {
     const Geometry& g = part.geometry;
+#pragma omp parallel for schedule(static)
     for (int k = 0; k < g.size[2]; k++)
     {
       for (int j = 0; j < g.size[1]; j++)
       {
-        for (int i = 0; i < g.size[0]; i++)
-        {
-          whole.At(i + box.first[0], j + box.first[1], k + box.first[2]) = part.At(i, j, k);
-        }
+        const T* row = &part.voxels[g.Index(0, j, k)];
+        T* target = &whole.voxels[whole.geometry.Index(box.first[0], j + box.first[1], k + box.first[2])];
+        std::copy(row, row + g.size[0], target);
       }
     }
   }

@@ -48,7 +48,8 @@ namespace disc
                                   const Image& moving)
     {
       RegistrationResult full = std::move(boxed);
-      DisplacementField field(cbct.geometry);
+      DisplacementField field;  // each component is a pasted image below: nothing to allocate here
+      field.geometry = cbct.geometry;
       for (int a = 0; a < 3; a++)
       {
         Image component(full.field.geometry);

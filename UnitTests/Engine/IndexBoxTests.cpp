@@ -1,5 +1,5 @@
-// Bounding boxes of masks (against a check of every voxel) and crops that keep each voxel's
-// value and LPS position.
+// Bounding boxes of masks (against a check of every voxel), crops that keep each voxel's value
+// and LPS position, and pastes back.
 #include "IndexBox.h"
 
 #include <gtest/gtest.h>
@@ -85,6 +85,25 @@ namespace disc
           {
             EXPECT_NEAR(p[a], q[a], 1e-12);
           }
+        }
+  }
+
+  TEST(IndexBox, PasteWritesTheBoxAndNothingElse)
+  {
+    Image image(Grid(), 0.0f);
+    for (size_t v = 0; v < image.voxels.size(); v++)
+    {
+      image.voxels[v] = static_cast<float>(v);
+    }
+    const IndexBox box{{{1, 2, 0}}, {{7, 3, 2}}};
+    Image whole(Grid(), -1.0f);
+    Paste(Crop(image, box), box, whole);
+    for (int k = 0; k < 5; k++)
+      for (int j = 0; j < 7; j++)
+        for (int i = 0; i < 9; i++)
+        {
+          const bool inBox = i >= 1 && i <= 7 && j >= 2 && j <= 3 && k <= 2;
+          ASSERT_EQ(whole.At(i, j, k), inBox ? image.At(i, j, k) : -1.0f) << i << " " << j << " " << k;
         }
   }
 }
