@@ -27,6 +27,27 @@ namespace disc
       return resampler;
     }
 
+    // visit(voxel index, its centre x, R(x + u(x))) for every voxel of u's grid, slices in parallel.
+    template <typename Visit>
+    void ForEachMappedPoint(const RigidTransform& rigid, const DisplacementField& u, const Visit& visit)
+    {
+      const Geometry& g = u.geometry;
+#pragma omp parallel for schedule(static)
+      for (int k = 0; k < g.size[2]; k++)
+      {
+        for (int j = 0; j < g.size[1]; j++)
+        {
+          for (int i = 0; i < g.size[0]; i++)
+          {
+            const size_t n = g.Index(i, j, k);
+            const Vec3 x = g.IndexToPoint({{double(i), double(j), double(k)}});
+            const Vec3 d = u.LpsAt(n);
+            visit(n, x, rigid.Apply({{x[0] + d[0], x[1] + d[1], x[2] + d[2]}}));
+          }
+        }
+      }
+    }
+
     template <typename TResampler>
     Image Run(TResampler& resampler)
     {
@@ -89,31 +110,19 @@ namespace disc
   Image ResampleThroughRigidAndField(const Image& ct, const RigidTransform& rigid, const DisplacementField& u,
                                      float outside)
   {
-    const Geometry& g = u.geometry;
     const auto& n = ct.geometry.size;
-    Image out(g);
-#pragma omp parallel for schedule(static)
-    for (int k = 0; k < g.size[2]; k++)
-    {
-      for (int j = 0; j < g.size[1]; j++)
+    Image out(u.geometry);
+    ForEachMappedPoint(rigid, u, [&](size_t v, const Vec3&, const Vec3& target) {
+      const Vec3 c = ct.geometry.PointToIndex(target);
+      bool inside = true;
+      for (int a = 0; a < 3; a++)
       {
-        for (int i = 0; i < g.size[0]; i++)
-        {
-          const size_t v = g.Index(i, j, k);
-          const Vec3 x = g.IndexToPoint({{double(i), double(j), double(k)}});
-          const Vec3 d = u.LpsAt(v);
-          const Vec3 c = ct.geometry.PointToIndex(rigid.Apply({{x[0] + d[0], x[1] + d[1], x[2] + d[2]}}));
-          bool inside = true;
-          for (int a = 0; a < 3; a++)
-          {
-            inside = inside && c[a] >= -0.5 && c[a] <= n[a] - 0.5;
-          }
-          out.voxels[v] = inside ? SampleTrilinear(ct.voxels.data(), n[0], n[1], n[2], static_cast<float>(c[0]),
-                                                   static_cast<float>(c[1]), static_cast<float>(c[2]))
-                                 : outside;
-        }
+        inside = inside && c[a] >= -0.5 && c[a] <= n[a] - 0.5;
       }
-    }
+      out.voxels[v] = inside ? SampleTrilinear(ct.voxels.data(), n[0], n[1], n[2], static_cast<float>(c[0]),
+                                               static_cast<float>(c[1]), static_cast<float>(c[2]))
+                             : outside;
+    });
     return out;
   }
 
@@ -137,27 +146,14 @@ namespace disc
 
   DisplacementField ComposeRigidAfterField(const RigidTransform& rigid, const DisplacementField& u)
   {
-    const Geometry& g = u.geometry;
-    DisplacementField v(g);
-#pragma omp parallel for schedule(static)
-    for (int k = 0; k < g.size[2]; k++)
-    {
-      for (int j = 0; j < g.size[1]; j++)
+    DisplacementField v(u.geometry);
+    ForEachMappedPoint(rigid, u, [&](size_t n, const Vec3& x, const Vec3& target) {
+      const Vec3 axes = u.geometry.LpsToAxes({{target[0] - x[0], target[1] - x[1], target[2] - x[2]}});
+      for (int a = 0; a < 3; a++)
       {
-        for (int i = 0; i < g.size[0]; i++)
-        {
-          const size_t n = g.Index(i, j, k);
-          const Vec3 x = g.IndexToPoint({{double(i), double(j), double(k)}});
-          const Vec3 d = u.LpsAt(n);
-          const Vec3 target = rigid.Apply({{x[0] + d[0], x[1] + d[1], x[2] + d[2]}});
-          const Vec3 axes = g.LpsToAxes({{target[0] - x[0], target[1] - x[1], target[2] - x[2]}});
-          for (int a = 0; a < 3; a++)
-          {
-            v.axis[a][n] = static_cast<float>(axes[a]);
-          }
-        }
+        v.axis[a][n] = static_cast<float>(axes[a]);
       }
-    }
+    });
     return v;
   }
 }
