@@ -62,6 +62,9 @@ namespace disc
     visit(ParamKey{"StopRelative", "--stop-relative", "F",
                    "also stop when l(k−window) − l(k) ≤ F·l(k−window): the field grew by less than F over the window"},
           p.stopRelative, Range::Between(0, 1));
+    visit(ParamKey{"FullLevelStopWindow", "--full-level-stop-window", "N",
+                   "the stopping window on the full-resolution level is at least N (0: StopWindow)"},
+          p.fullLevelStopWindow, Range::Between(0, 1000));
     visit(ParamKey{"SmoothingSigma", "--sigma", "S",
                    "Gaussian of the field, voxels of the level (1.5 folded fields on simulated CBCTs)"},
           p.smoothingSigma, Range::Between(0, 10));

@@ -4,6 +4,7 @@
 #include "Excerpt.h"
 #include "ParamTable.h"
 
+#include <algorithm>
 #include <type_traits>
 
 namespace disc
@@ -61,6 +62,7 @@ namespace disc
     p.ctBlurMm = 0.0;
     p.fovMarginMm = 0.0;
     p.stopRelative = 0.0;
+    p.fullLevelStopWindow = 0;
     return p;
   }
 
@@ -69,6 +71,11 @@ namespace disc
     VisitParameters(*this, RangeCheck());
     Require(std::isnan(aMin) || std::isnan(aMax) || aMin < aMax, "AMin must be below AMax");
     Require(aMinFactor < aMaxFactor, "AMinFactor must be below AMaxFactor");
+  }
+
+  int RegistrationParams::StopWindowOfLevel(int level) const
+  {
+    return level == 0 ? std::max(stopWindow, fullLevelStopWindow) : stopWindow;
   }
 
   const char* ToString(Mode mode)

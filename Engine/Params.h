@@ -83,6 +83,12 @@ namespace disc
     // and stopping it after 22-25 iterations lowered the error on each of them
     // (TestBed/results/2026-12-18-stopping).
     double stopRelative = 0.2;
+    // Beyond the paper: the window on the full-resolution level is at least this (0: StopWindow
+    // there too). l rises there after the upsampling, so the rule fires at its first chance and
+    // the full level ran StopWindow + 1 iterations whatever the images; 20 (21 iterations, the
+    // coarse level unchanged) lowered the field error and the truth = identity motion on every
+    // paper-size test-bed case (TestBed/results/2026-12-22-sweep-2).
+    int fullLevelStopWindow = 20;
 
     // Gaussian regularisation of the field after each update, sigma in voxels of the level.
     // 3 rather than 1.5: on paper-size physics-simulated CBCTs 1.5 folded the field (min det J
@@ -137,6 +143,9 @@ namespace disc
 
     // Throws disc::Exception(BadParameter) naming the first parameter out of range.
     void Validate() const;
+
+    // The stopping rule's window on `level` (0: full resolution).
+    int StopWindowOfLevel(int level) const;
   };
 
   // The method as published and as first implemented here: field smoothing 1.5 voxels, a force

@@ -126,14 +126,16 @@ namespace disc
     const int shrink = LevelShrink(level);
     const Geometry grid = LevelGeometry(full, shrink);
     backend_.BeginLevel(grid, shrink);
-    StoppingRule rule(params_.stopWindow, params_.stopEpsilon, params_.stopRelative);
+    IterationSettings levelSettings = settings;
+    levelSettings.stopWindow = params_.StopWindowOfLevel(level);
+    StoppingRule rule(levelSettings.stopWindow, params_.stopEpsilon, params_.stopRelative);
     const int cap = params_.maxIterationsPerLevel;
     int k = 0;
     bool converged = false;
     while (k < cap && !converged)
     {
       context.CheckCancel();
-      const std::vector<IterationStats> batch = backend_.RunIterations(settings, cap - k, rule.Recent());
+      const std::vector<IterationStats> batch = backend_.RunIterations(levelSettings, cap - k, rule.Recent());
       if (batch.empty() || static_cast<int>(batch.size()) > cap - k)
       {
         throw Exception(ErrorKind::Internal, "back end ran no or too many iterations");

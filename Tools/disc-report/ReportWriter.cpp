@@ -443,6 +443,9 @@ namespace disc
            FormatNumber(p.stopEpsilon, 5) +
            (p.stopRelative > 0 ? " or <= " + FormatNumber(p.stopRelative, 2) + " l(k-" + std::to_string(p.stopWindow) + ")"
                                : std::string()) +
+           (p.StopWindowOfLevel(0) != p.stopWindow
+              ? " (window " + std::to_string(p.StopWindowOfLevel(0)) + " on the full-resolution level)"
+              : std::string()) +
            ", field smoothing sigma " + FormatNumber(p.smoothingSigma, 2) +
            " voxels, no force below " + FormatNumber(p.intensityDifferenceThreshold, 1) + " HU, patch radius " +
            std::to_string(p.patchRadius[0]) + ", fill radius " + std::to_string(p.fillRadius[0]) + "," +
