@@ -121,6 +121,28 @@ TEST(Registration, ConvergesBeforeTheIterationCapAndLogsEveryIteration)
   EXPECT_LE(r.secondsBeforeLevels, r.log.front().seconds);
 }
 
+// The full-resolution level keeps its own, longer window; the coarse level runs as before, and a
+// StopWindow longer than it wins (the integration checks' endless jobs rely on that).
+TEST(Registration, TheFullLevelRunsAtLeastItsOwnWindow)
+{
+  const SyntheticPair& pair = IdenticalIntensities();
+  RegistrationParams same;
+  same.fullLevelStopWindow = 0;
+  RegistrationParams longer;
+  longer.fullLevelStopWindow = 25;
+  const RegistrationResult a = Register(pair, Mode::Disc, same), b = Register(pair, Mode::Disc, longer);
+  ASSERT_EQ(a.iterationsPerLevel.size(), 2u);
+  ASSERT_EQ(b.iterationsPerLevel.size(), 2u);
+  EXPECT_EQ(a.iterationsPerLevel[1], b.iterationsPerLevel[1]);
+  EXPECT_GT(a.iterationsPerLevel[0], same.stopWindow);
+  EXPECT_LE(a.iterationsPerLevel[0], 25);  // this pair's full level stops well before 26 with window 10
+  EXPECT_GT(b.iterationsPerLevel[0], 25);
+  EXPECT_EQ(longer.StopWindowOfLevel(1), longer.stopWindow);
+  RegistrationParams endless = longer;
+  endless.stopWindow = 1000;
+  EXPECT_EQ(endless.StopWindowOfLevel(0), 1000);
+}
+
 TEST(Registration, ReportsProgressAndStopsWhenCancelled)
 {
   const SyntheticPair& pair = IdenticalIntensities();

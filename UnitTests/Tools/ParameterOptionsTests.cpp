@@ -60,6 +60,7 @@ namespace disc
     EXPECT_DOUBLE_EQ(paper.aMaxFactor, 1.5);
     EXPECT_DOUBLE_EQ(paper.stopEpsilon, 1e-4);
     EXPECT_EQ(paper.stopWindow, 10);
+    EXPECT_EQ(paper.StopWindowOfLevel(0), 10);  // the same window on every level
     EXPECT_NO_THROW(paper.Validate());
     const RegistrationParams defaults = cli::PresetParams("--preset", "defaults");
     EXPECT_DOUBLE_EQ(defaults.smoothingSigma, RegistrationParams().smoothingSigma);
