@@ -577,6 +577,7 @@ namespace disc
       params.smoothingSigma = 0;
       params.maxIterationsPerLevel = 12;
       params.stopWindow = window;
+      params.fullLevelStopWindow = 0;  // the same short window on both levels
       params.stopEpsilon = 1e9;
       const Runs runs = RegisterOnBoth(*cpu_, *cuda_, params, pair);
       EXPECT_EQ(runs.cpu.iterationsPerLevel, runs.cuda.iterationsPerLevel);
