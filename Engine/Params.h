@@ -87,7 +87,7 @@ namespace disc
     // there too). l rises there after the upsampling, so the rule fires at its first chance and
     // the full level ran StopWindow + 1 iterations whatever the images; 20 (21 iterations, the
     // coarse level unchanged) lowered the field error and the truth = identity motion on every
-    // paper-size test-bed case (TestBed/results/2026-12-22-sweep-2).
+    // paper-size test-bed case (TestBed/results/2026-12-22-full-level).
     int fullLevelStopWindow = 20;
 
     // Gaussian regularisation of the field after each update, sigma in voxels of the level.
