@@ -42,6 +42,18 @@ namespace disc
     return p;
   }
 
+  bool Geometry::ContainsIndex(const Vec3& index) const
+  {
+    for (int a = 0; a < 3; a++)
+    {
+      if (!(index[a] >= -0.5 && index[a] <= size[a] - 0.5))
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+
   Vec3 Geometry::PointToIndex(const Vec3& point) const
   {
     // The direction is orthonormal, so its inverse is its transpose.

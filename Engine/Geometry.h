@@ -33,6 +33,8 @@ namespace disc
 
     Vec3 IndexToPoint(const Vec3& index) const;
     Vec3 PointToIndex(const Vec3& point) const;
+    // A continuous index within the outer boundary of the voxels (-0.5 .. size - 0.5 on every axis).
+    bool ContainsIndex(const Vec3& index) const;
 
     // Maps a vector expressed along the image axes (mm) to LPS (mm), and back.
     Vec3 AxesToLps(const Vec3& v) const;

@@ -95,12 +95,7 @@ namespace disc
         for (int i = 0; i < grid.size[0]; i++)
         {
           const Vec3 index = ct.PointToIndex(transform.Apply(grid.IndexToPoint({{double(i), double(j), double(k)}})));
-          bool inside = true;
-          for (int a = 0; a < 3; a++)
-          {
-            inside = inside && index[a] >= -0.5 && index[a] <= ct.size[a] - 0.5;
-          }
-          mask.At(i, j, k) = inside ? 1 : 0;
+          mask.At(i, j, k) = ct.ContainsIndex(index) ? 1 : 0;
         }
       }
     }
@@ -114,14 +109,10 @@ namespace disc
     Image out(u.geometry);
     ForEachMappedPoint(rigid, u, [&](size_t v, const Vec3&, const Vec3& target) {
       const Vec3 c = ct.geometry.PointToIndex(target);
-      bool inside = true;
-      for (int a = 0; a < 3; a++)
-      {
-        inside = inside && c[a] >= -0.5 && c[a] <= n[a] - 0.5;
-      }
-      out.voxels[v] = inside ? SampleTrilinear(ct.voxels.data(), n[0], n[1], n[2], static_cast<float>(c[0]),
-                                               static_cast<float>(c[1]), static_cast<float>(c[2]))
-                             : outside;
+      out.voxels[v] = ct.geometry.ContainsIndex(c)
+                        ? SampleTrilinear(ct.voxels.data(), n[0], n[1], n[2], static_cast<float>(c[0]),
+                                          static_cast<float>(c[1]), static_cast<float>(c[2]))
+                        : outside;
     });
     return out;
   }

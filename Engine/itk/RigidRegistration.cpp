@@ -60,13 +60,8 @@ namespace disc
         size_t inside = 0;
         for (const Vec3& p : points)
         {
-          const Vec3 index = moving.PointToIndex({{p[0] + translation[0], p[1] + translation[1], p[2] + translation[2]}});
-          bool in = true;
-          for (unsigned a = 0; a < 3; a++)
-          {
-            in = in && index[a] >= -0.5 && index[a] <= moving.size[a] - 0.5;
-          }
-          inside += in;
+          inside += moving.ContainsIndex(
+            moving.PointToIndex({{p[0] + translation[0], p[1] + translation[1], p[2] + translation[2]}}));
         }
         return points.empty() ? 0.0 : static_cast<double>(inside) / points.size();
       }

@@ -39,6 +39,17 @@ TEST(Geometry, IndexPointRoundTripWithObliqueDirection)
   EXPECT_NEAR(v[0], std::cos(0.3) - 2 * std::sin(0.3), 1e-12);
 }
 
+TEST(Geometry, ContainsTheOuterBoundaryOfItsVoxels)
+{
+  const Geometry g = Oblique();  // 9 x 8 x 5
+  EXPECT_TRUE(g.ContainsIndex({{-0.5, -0.5, -0.5}}));
+  EXPECT_TRUE(g.ContainsIndex({{8.5, 7.5, 4.5}}));
+  EXPECT_FALSE(g.ContainsIndex({{8.51, 3, 2}}));
+  EXPECT_FALSE(g.ContainsIndex({{4, -0.51, 2}}));
+  EXPECT_FALSE(g.ContainsIndex({{4, 3, 4.51}}));
+  EXPECT_FALSE(g.ContainsIndex({{4, 3, NAN}}));
+}
+
 TEST(Geometry, ValidateRejectsBadGrids)
 {
   Geometry g = Oblique();
