@@ -24,7 +24,7 @@ namespace
   }
 
   // Measured on 2026-12-22 with a in [0.1, 2] x median(a) and FullLevelStopWindow 20
-  // (disc-report --size small --seeds 1, engine defaults, CPU; TestBed/results/2026-12-22-sweep-2;
+  // (disc-report --size small --seeds 1, engine defaults, CPU; TestBed/results/2026-12-22-full-level;
   // 2.04 / 3.88 mm and 1.19 mm with the full level's window 10); the engine is not
   // bit-reproducible, hence the margins. With the published range it measured 2.10 / 4.21 mm and
   // moved 1.13 mm on the identity (2026-12-22-delivered), with the published stopping rule alone
