@@ -24,6 +24,7 @@ add_library(disc_core STATIC
   backends/cpu/CpuDemons.cpp
   backends/cpu/CpuPyramid.cpp
   backends/cpu/CpuSeparable.cpp
+  backends/cpu/BitVolume.cpp
 )
 target_include_directories(disc_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 find_package(OpenMP)

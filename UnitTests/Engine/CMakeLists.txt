@@ -12,6 +12,7 @@ add_executable(disc-engine-tests
   InPlaneBlocksTests.cpp
   IndexBoxTests.cpp
   ImageStatisticsTests.cpp
+  BitVolumeTests.cpp
   SyntheticPair.cpp
 )
 target_include_directories(disc-engine-tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -36,12 +36,13 @@ namespace disc
       {
         buffer->assign(n, 0.0);
       }
-      level.fillState.assign(n, FillState_Outside);
-      for (auto* list : {&level.unknown, &level.remaining, &level.newlyKnown})
+      for (BitVolume* set : {&level.known, &level.unknown, &level.justFilled, &level.reach,
+                             &level.reachScratch})
       {
-        list->clear();
-        list->reserve(n);
+        set->Reset(level.grid.size);
       }
+      level.candidates.clear();
+      level.candidates.reserve(n);
       level.newA.assign(n, 0.0f);
       level.newB.assign(n, 0.0f);
       level.filled.assign(n, 0);

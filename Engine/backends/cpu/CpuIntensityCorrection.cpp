@@ -1,6 +1,7 @@
 #include "CpuSteps.h"
 
 #include "../../PointwiseMath.h"
+#include "BitVolume.h"
 #include "CpuParallel.h"
 #include "CpuSeparable.h"
 
@@ -44,13 +45,12 @@ namespace disc
       const auto& size = level.grid.size;
       const size_t nx = size[0], slice = nx * size[1];
       const float invH2 = 1.0f / (settings.fillH * settings.fillH);
-      const uint8_t* state = level.fillState.data();
       const float* fixed = level.fixed.data();
       const float* a = level.a.data();
       const float* b = level.b.data();
       // The cost of a candidate varies with its known neighbours: dynamic chunks balance it.
-      ParallelForDynamic(static_cast<int64_t>(level.unknown.size()), threads, [&](int64_t e) {
-        const size_t centre = level.unknown[e];
+      ParallelForDynamic(static_cast<int64_t>(level.candidates.size()), threads, [&](int64_t e) {
+        const size_t centre = level.candidates[e];
         const Neighbourhood t = NeighbourhoodOf(centre, size, settings.fillRadius);
         const float sCentre = fixed[centre];
         float sumW = 0, sumWA = 0, sumWB = 0, sumA = 0, sumB = 0;
@@ -60,9 +60,10 @@ namespace disc
           for (int y = t.y0; y <= t.y1; y++)
           {
             const size_t row = z * slice + y * nx;
-            for (size_t n = row + t.x0; n <= row + t.x1; n++)
+            for (uint64_t bits = level.known.RowBits(t.x0, t.x1, y, z); bits != 0;
+                 bits &= bits - 1)
             {
-              if (state[n] != FillState_Known) continue;
+              const size_t n = row + t.x0 + static_cast<size_t>(__builtin_ctzll(bits));
               const float w = FillWeight(fixed[n], sCentre, invH2);
               sumW += w;
               sumWA += w * a[n];
@@ -82,146 +83,64 @@ namespace disc
       });
     }
 
-    // The next pass's candidates: the unknown voxels in T of a voxel the last pass filled (no
-    // other unknown voxel has gained a known neighbour), each once and in index order. T is
-    // symmetric, so the same list comes from either side: from the neighbourhoods of the voxels
-    // just filled, or by looking for one of them in the neighbourhood of each voxel still
-    // unknown (in parallel); whichever side has fewer voxels is searched.
-    void NextCandidates(CpuLevel& level, const std::array<int, 3>& r, int threads)
-    {
-      const auto& size = level.grid.size;
-      const size_t nx = size[0], slice = nx * size[1];
-      uint8_t* state = level.fillState.data();
-      auto& pending = level.pending;
-      pending.erase(std::remove_if(pending.begin(), pending.end(),
-                                   [&](uint32_t v) { return state[v] != FillState_Unknown; }),
-                    pending.end());
-      level.remaining.clear();
-      if (pending.size() < level.newlyKnown.size())
-      {
-        for (uint32_t v : level.newlyKnown)
-        {
-          state[v] = FillState_JustFilled;
-        }
-        ParallelForDynamic(static_cast<int64_t>(pending.size()), threads, [&](int64_t e) {
-          const Neighbourhood t = NeighbourhoodOf(pending[e], size, r);
-          bool reached = false;
-          for (int z = t.z0; z <= t.z1 && !reached; z++)
-          {
-            for (int y = t.y0; y <= t.y1 && !reached; y++)
-            {
-              const size_t row = z * slice + y * nx;
-              for (size_t n = row + t.x0; n <= row + t.x1 && !reached; n++)
-              {
-                reached = state[n] == FillState_JustFilled;
-              }
-            }
-          }
-          level.filled[e] = reached;
-        });
-        for (size_t e = 0; e < pending.size(); e++)
-        {
-          if (level.filled[e])
-          {
-            level.remaining.push_back(pending[e]);
-          }
-        }
-        for (uint32_t v : level.newlyKnown)
-        {
-          state[v] = FillState_Known;
-        }
-      }
-      else
-      {
-        for (uint32_t v : level.newlyKnown)
-        {
-          const Neighbourhood t = NeighbourhoodOf(v, size, r);
-          for (int z = t.z0; z <= t.z1; z++)
-          {
-            for (int y = t.y0; y <= t.y1; y++)
-            {
-              const size_t row = z * slice + y * nx;
-              for (size_t n = row + t.x0; n <= row + t.x1; n++)
-              {
-                if (state[n] == FillState_Unknown)
-                {
-                  state[n] = FillState_Candidate;
-                  level.remaining.push_back(static_cast<uint32_t>(n));
-                }
-              }
-            }
-          }
-        }
-        std::sort(level.remaining.begin(), level.remaining.end());
-        for (uint32_t v : level.remaining)
-        {
-          state[v] = FillState_Unknown;
-        }
-      }
-      std::swap(level.unknown, level.remaining);
-    }
-
     // Runs fill passes until every masked voxel has a value or a pass fills nothing; voxels
     // that no known voxel ever reaches get the identity correction (a = 1, b = 0). The first
-    // pass looks at every masked voxel, each later one only at the candidates of NextCandidates.
+    // pass looks at every masked voxel. A later pass looks only at the unknown voxels in T of a
+    // voxel the last pass filled, since no other unknown voxel has gained a known neighbour:
+    // the filled voxels dilated by T, intersected with the unknown ones, in index order.
     void FillMasked(CpuLevel& level, const CorrectionSettings& settings, int threads)
     {
-      level.unknown.clear();
-      for (size_t v = 0; v < level.voxels; v++)
-      {
-        if (level.fillState[v] == FillState_Unknown)
-        {
-          level.unknown.push_back(static_cast<uint32_t>(v));
-        }
-      }
-      level.pending = level.unknown;
-      size_t unfilled = level.unknown.size();
+      level.candidates.clear();
+      level.unknown.ForEach([&](size_t v) { level.candidates.push_back(static_cast<uint32_t>(v)); });
+      size_t unfilled = level.candidates.size();
       level.stats.maskedCount = static_cast<double>(unfilled);
       level.stats.fillPasses = 0;
       while (unfilled > 0)
       {
         level.stats.fillPasses++;
-        if (level.unknown.empty())
+        if (level.candidates.empty())
         {
           break;  // no known voxel reaches the rest: this pass would fill nothing
         }
         FillPass(level, settings, threads);
-        level.newlyKnown.clear();
-        for (size_t e = 0; e < level.unknown.size(); e++)
+        level.justFilled.Clear();
+        size_t filledNow = 0;
+        for (size_t e = 0; e < level.candidates.size(); e++)
         {
           if (level.filled[e])
           {
-            const uint32_t v = level.unknown[e];
+            const uint32_t v = level.candidates[e];
             level.a[v] = level.newA[e];
             level.b[v] = level.newB[e];
-            level.fillState[v] = FillState_Known;
-            level.newlyKnown.push_back(v);
+            level.known.Insert(v);
+            level.unknown.Erase(v);
+            level.justFilled.Insert(v);
+            filledNow++;
           }
         }
-        if (level.newlyKnown.empty())
+        if (filledNow == 0)
         {
           break;  // no known voxel reaches the rest
         }
-        unfilled -= level.newlyKnown.size();
+        unfilled -= filledNow;
+        level.candidates.clear();
         if (unfilled > 0)
         {
-          NextCandidates(level, settings.fillRadius, threads);
+          level.justFilled.DilateInto(level.reach, level.reachScratch, settings.fillRadius,
+                                      threads);
+          BitVolume::ForEachInBoth(level.reach, level.unknown, [&](size_t v) {
+            level.candidates.push_back(static_cast<uint32_t>(v));
+          });
         }
       }
       // The voxels no pass reached.
       level.stats.unfilledCount = static_cast<double>(unfilled);
-      if (unfilled > 0)
-      {
-        for (size_t v = 0; v < level.voxels; v++)
-        {
-          if (level.fillState[v] == FillState_Unknown)
-          {
-            level.a[v] = 1;
-            level.b[v] = 0;
-            level.fillState[v] = FillState_Known;
-          }
-        }
-      }
+      level.unknown.ForEach([&](size_t v) {
+        level.a[v] = 1;
+        level.b[v] = 0;
+        level.known.Insert(v);
+      });
+      level.unknown.Clear();
     }
   }
 
@@ -257,25 +176,35 @@ namespace disc
     }
     ComputeMovingMoments(level, settings.patchRadius, threads);
 
-    // Eqs. 3-7: a, b and the mask xi.
-    ParallelFor(static_cast<int64_t>(level.voxels), threads, [&](int64_t v) {
-      level.a[v] = 1;
-      level.b[v] = 0;
-      if (!level.valid[v])
+    // Eqs. 3-7: a, b and the mask xi; rows in parallel, each owning its words of the sets.
+    const auto& size = level.grid.size;
+    const size_t nx = size[0];
+    level.known.Clear();
+    level.unknown.Clear();
+    ParallelFor(static_cast<int64_t>(size[1]) * size[2], threads, [&](int64_t row) {
+      for (size_t v = row * nx; v < (row + 1) * nx; v++)
       {
-        level.fillState[v] = FillState_Outside;
-        return;
-      }
-      float a = 1, b = 0;
-      const bool patchOk = PatchCoefficients(level.count[v], level.sumM[v], level.sumM2[v],
-                                             level.sumS[v], level.sumS2[v], a, b);
-      const bool masked = IsMasked(patchOk, a, level.warped[v], level.fixed[v], settings.hu0,
-                                   settings.aMin, settings.aMax);
-      level.fillState[v] = masked ? FillState_Unknown : FillState_Known;
-      if (!masked)
-      {
-        level.a[v] = a;
-        level.b[v] = b;
+        level.a[v] = 1;
+        level.b[v] = 0;
+        if (!level.valid[v])
+        {
+          continue;
+        }
+        float a = 1, b = 0;
+        const bool patchOk = PatchCoefficients(level.count[v], level.sumM[v], level.sumM2[v],
+                                               level.sumS[v], level.sumS2[v], a, b);
+        const bool masked = IsMasked(patchOk, a, level.warped[v], level.fixed[v], settings.hu0,
+                                     settings.aMin, settings.aMax);
+        if (masked)
+        {
+          level.unknown.Insert(v);
+        }
+        else
+        {
+          level.known.Insert(v);
+          level.a[v] = a;
+          level.b[v] = b;
+        }
       }
     });
 

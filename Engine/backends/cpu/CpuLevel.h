@@ -2,6 +2,7 @@
 // The images of one pyramid level in host memory, allocated once per level so that the
 // iteration loop never allocates.
 #include "../../backends/IBackend.h"
+#include "BitVolume.h"
 
 #include <array>
 #include <cstdint>
@@ -9,15 +10,6 @@
 
 namespace disc
 {
-  enum FillState : uint8_t
-  {
-    FillState_Outside = 0,  // not a valid voxel: never corrected
-    FillState_Known = 1,    // a and b are set
-    FillState_Unknown = 2,  // masked by xi, waiting for the fill
-    FillState_Candidate = 3, // unknown, already listed for the next fill pass
-    FillState_JustFilled = 4 // known since the last pass (only while the next pass's list is made)
-  };
-
   struct CpuLevel
   {
     Geometry grid;
@@ -48,13 +40,14 @@ namespace disc
     std::array<int, 3> momentsRadius{{-1, -1, -1}};  // radius the fixed moments were built for
     bool hasCorrection = false;      // a, b and S' hold a correction
 
-    // Weighted fill.
-    std::vector<uint8_t> fillState;
-    std::vector<uint32_t> unknown;     // the pass's candidates: voxels still to fill
-    std::vector<uint32_t> remaining;   // the next pass's list
-    std::vector<uint32_t> newlyKnown;  // voxels the last pass filled
-    std::vector<uint32_t> pending;     // every voxel still unknown, in index order
-    std::vector<float> newA;           // per entry of `unknown`
+    // Weighted fill: voxels by their state, the pass's candidates and their results.
+    BitVolume known;         // valid, with a and b set
+    BitVolume unknown;       // masked by xi, waiting for the fill
+    BitVolume justFilled;    // filled by the last pass
+    BitVolume reach;         // justFilled dilated by T
+    BitVolume reachScratch;
+    std::vector<uint32_t> candidates;  // in index order
+    std::vector<float> newA;           // per candidate
     std::vector<float> newB;
     std::vector<uint8_t> filled;
 

@@ -1,0 +1,85 @@
+#include "BitVolume.h"
+
+#include "CpuParallel.h"
+
+#include <algorithm>
+
+namespace disc
+{
+  void BitVolume::Reset(const std::array<int, 3>& size)
+  {
+    size_ = size;
+    wordsPerRow_ = (static_cast<size_t>(size[0]) + 63) / 64;
+    rows_ = static_cast<size_t>(size[1]) * size[2];
+    words_.assign(rows_ * wordsPerRow_, 0);
+  }
+
+  void BitVolume::Clear()
+  {
+    std::fill(words_.begin(), words_.end(), 0);
+  }
+
+  void BitVolume::DilateInto(BitVolume& into, BitVolume& scratch,
+                             const std::array<int, 3>& radius, int threads) const
+  {
+    for (BitVolume* other : {&into, &scratch})
+    {
+      if (other->size_ != size_)
+      {
+        other->Reset(size_);
+      }
+    }
+    const size_t words = wordsPerRow_;
+    // The bits past the end of a row stay clear, so that no axis carries them back in.
+    const int tail = size_[0] % 64;
+    const uint64_t lastWordMask = tail == 0 ? ~uint64_t{0} : (uint64_t{1} << tail) - 1;
+
+    // Along x, within each row: every bit spreads `radius[0]` places either way, across the
+    // row's word boundaries.
+    ParallelFor(static_cast<int64_t>(rows_), threads, [&](int64_t row) {
+      const uint64_t* in = &words_[row * words];
+      uint64_t* out = &into.words_[row * words];
+      for (size_t w = 0; w < words; w++)
+      {
+        const uint64_t before = w > 0 ? in[w - 1] : 0;
+        const uint64_t after = w + 1 < words ? in[w + 1] : 0;
+        uint64_t spread = in[w];
+        for (int d = 1; d <= radius[0]; d++)
+        {
+          spread |= (in[w] << d) | (before >> (64 - d)) | (in[w] >> d) | (after << (64 - d));
+        }
+        out[w] = spread;
+      }
+      out[words - 1] &= lastWordMask;
+    });
+
+    // Along y, then z: a row becomes the union of the rows within the radius.
+    const int ny = size_[1], nz = size_[2];
+    ParallelFor(static_cast<int64_t>(rows_), threads, [&](int64_t row) {
+      const int y = static_cast<int>(row % ny), z = static_cast<int>(row / ny);
+      uint64_t* out = &scratch.words_[row * words];
+      std::fill(out, out + words, 0);
+      for (int yy = std::max(y - radius[1], 0); yy <= std::min(y + radius[1], ny - 1); yy++)
+      {
+        const uint64_t* in = &into.words_[RowStart(yy, z)];
+        for (size_t w = 0; w < words; w++)
+        {
+          out[w] |= in[w];
+        }
+      }
+    });
+    ParallelFor(static_cast<int64_t>(rows_), threads, [&](int64_t row) {
+      const int y = static_cast<int>(row % ny), z = static_cast<int>(row / ny);
+      uint64_t* out = &into.words_[row * words];
+      std::fill(out, out + words, 0);
+      for (int zz = std::max(z - radius[2], 0); zz <= std::min(z + radius[2], nz - 1); zz++)
+      {
+        const uint64_t* in = &scratch.words_[RowStart(y, zz)];
+        for (size_t w = 0; w < words; w++)
+        {
+          out[w] |= in[w];
+        }
+      }
+    });
+  }
+}

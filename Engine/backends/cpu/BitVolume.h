@@ -1,0 +1,90 @@
+#pragma once
+// A set of voxels of a grid, one bit per voxel, each row padded to whole 64-bit words. The
+// weighted fill asks "which of these few voxels of a row are known" for every neighbourhood
+// row of every candidate, and grows its frontier by a box after each pass; on bits these are
+// a few word operations instead of a mispredicted test per voxel. Padding rows to words also
+// lets threads write disjoint rows without sharing a word.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace disc
+{
+  class BitVolume
+  {
+  public:
+    // An empty set on a grid of `size` voxels (x fastest).
+    void Reset(const std::array<int, 3>& size);
+    void Clear();
+
+    const std::array<int, 3>& Size() const { return size_; }
+
+    void Insert(size_t voxel) { Word(voxel) |= Bit(voxel); }
+    void Erase(size_t voxel) { Word(voxel) &= ~Bit(voxel); }
+    bool Contains(size_t voxel) const { return (words_[WordIndex(voxel)] & Bit(voxel)) != 0; }
+
+    // Bit k set where voxel (x0 + k, y, z) is in the set, for x0 <= x0 + k <= x1, x1 - x0 < 63.
+    uint64_t RowBits(int x0, int x1, int y, int z) const
+    {
+      const uint64_t* row = &words_[RowStart(y, z)];
+      const int first = x0 >> 6, shift = x0 & 63, count = x1 - x0 + 1;
+      uint64_t bits = row[first] >> shift;
+      if (shift + count > 64)
+      {
+        bits |= row[first + 1] << (64 - shift);
+      }
+      return bits & ((uint64_t{1} << count) - 1);
+    }
+
+    // `into` becomes this set dilated by a box of half-size `radius` (< 64 along x), clipped
+    // to the grid; `scratch` is working space. Each axis in turn, rows in parallel.
+    void DilateInto(BitVolume& into, BitVolume& scratch, const std::array<int, 3>& radius,
+                    int threads) const;
+
+    // visit(voxel) for every voxel in both sets, in increasing index order.
+    template <typename Visit>
+    static void ForEachInBoth(const BitVolume& first, const BitVolume& second, const Visit& visit)
+    {
+      const size_t nx = first.size_[0];
+      for (size_t row = 0; row < first.rows_; row++)
+      {
+        for (size_t w = 0; w < first.wordsPerRow_; w++)
+        {
+          uint64_t bits = first.words_[row * first.wordsPerRow_ + w] &
+                          second.words_[row * first.wordsPerRow_ + w];
+          while (bits != 0)
+          {
+            visit(row * nx + w * 64 + static_cast<size_t>(__builtin_ctzll(bits)));
+            bits &= bits - 1;
+          }
+        }
+      }
+    }
+
+    // visit(voxel) for every voxel of the set, in increasing index order.
+    template <typename Visit>
+    void ForEach(const Visit& visit) const
+    {
+      ForEachInBoth(*this, *this, visit);
+    }
+
+  private:
+    size_t RowStart(int y, int z) const
+    {
+      return (static_cast<size_t>(z) * size_[1] + y) * wordsPerRow_;
+    }
+    size_t WordIndex(size_t voxel) const
+    {
+      const size_t nx = size_[0];
+      return voxel / nx * wordsPerRow_ + voxel % nx / 64;
+    }
+    uint64_t& Word(size_t voxel) { return words_[WordIndex(voxel)]; }
+    uint64_t Bit(size_t voxel) const { return uint64_t{1} << (voxel % size_[0] % 64); }
+
+    std::array<int, 3> size_{{0, 0, 0}};
+    size_t wordsPerRow_ = 0;
+    size_t rows_ = 0;
+    std::vector<uint64_t> words_;
+  };
+}
