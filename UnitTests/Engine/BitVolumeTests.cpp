@@ -46,11 +46,11 @@ namespace disc
       return set;
     }
 
-    std::vector<size_t> Visited(const BitVolume& first, const BitVolume& second)
+    std::vector<size_t> Members(const BitVolume& set)
     {
-      std::vector<size_t> visited;
-      BitVolume::ForEachInBoth(first, second, [&](size_t v) { visited.push_back(v); });
-      return visited;
+      std::vector<size_t> members;
+      set.ForEach([&](size_t v) { members.push_back(v); });
+      return members;
     }
   }
 
@@ -95,30 +95,32 @@ namespace disc
           }
     }
     ASSERT_GT(expected.size(), voxels.size());
-    const auto visited = Visited(dilated, dilated);
+    const auto visited = Members(dilated);
     EXPECT_EQ(std::set<size_t>(visited.begin(), visited.end()), expected);
     EXPECT_EQ(visited.size(), expected.size()) << "each voxel once, none in a row's padding";
   }
 
-  TEST(BitVolume, VisitsTheIntersectionInIndexOrderAndErasesMembers)
+  TEST(BitVolume, SetOperationsAndVisitsInIndexOrder)
   {
     const auto first = RandomVoxels(3, 0.5), second = RandomVoxels(4, 0.5);
-    BitVolume a = SetOf(first);
-    const BitVolume b = SetOf(second);
-    std::vector<size_t> expected;
-    for (size_t v : first)
+    std::vector<size_t> both, either, onlyFirst;
+    for (size_t v = 0; v < static_cast<size_t>(kSize[0]) * kSize[1] * kSize[2]; v++)
     {
-      if (second.count(v))
-      {
-        expected.push_back(v);
-      }
+      const bool inFirst = first.count(v) > 0, inSecond = second.count(v) > 0;
+      if (inFirst && inSecond) both.push_back(v);
+      if (inFirst || inSecond) either.push_back(v);
+      if (inFirst && !inSecond) onlyFirst.push_back(v);
     }
-    EXPECT_EQ(Visited(a, b), expected);
-    for (size_t v : expected)
-    {
-      a.Erase(v);
-    }
-    EXPECT_TRUE(Visited(a, b).empty());
-    EXPECT_EQ(a.Contains(*first.begin()), second.count(*first.begin()) == 0);
+    BitVolume intersection = SetOf(first), unionSet = SetOf(first), difference = SetOf(first);
+    intersection.IntersectWith(SetOf(second));
+    unionSet.UniteWith(SetOf(second));
+    difference.Subtract(SetOf(second));
+    EXPECT_EQ(Members(intersection), both);
+    EXPECT_EQ(Members(unionSet), either);
+    EXPECT_EQ(Members(difference), onlyFirst);
+    EXPECT_EQ(unionSet.Count(), either.size());
+    difference.Erase(onlyFirst.front());
+    EXPECT_FALSE(difference.Contains(onlyFirst.front()));
+    EXPECT_TRUE(difference.Contains(onlyFirst.back()));
   }
 }

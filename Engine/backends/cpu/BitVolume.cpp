@@ -19,6 +19,40 @@ namespace disc
     std::fill(words_.begin(), words_.end(), 0);
   }
 
+  void BitVolume::IntersectWith(const BitVolume& other)
+  {
+    for (size_t w = 0; w < words_.size(); w++)
+    {
+      words_[w] &= other.words_[w];
+    }
+  }
+
+  void BitVolume::UniteWith(const BitVolume& other)
+  {
+    for (size_t w = 0; w < words_.size(); w++)
+    {
+      words_[w] |= other.words_[w];
+    }
+  }
+
+  void BitVolume::Subtract(const BitVolume& other)
+  {
+    for (size_t w = 0; w < words_.size(); w++)
+    {
+      words_[w] &= ~other.words_[w];
+    }
+  }
+
+  size_t BitVolume::Count() const
+  {
+    size_t count = 0;
+    for (uint64_t word : words_)
+    {
+      count += static_cast<size_t>(__builtin_popcountll(word));
+    }
+    return count;
+  }
+
   void BitVolume::DilateInto(BitVolume& into, BitVolume& scratch,
                              const std::array<int, 3>& radius, int threads) const
   {

@@ -42,31 +42,27 @@ namespace disc
     void DilateInto(BitVolume& into, BitVolume& scratch, const std::array<int, 3>& radius,
                     int threads) const;
 
-    // visit(voxel) for every voxel in both sets, in increasing index order.
-    template <typename Visit>
-    static void ForEachInBoth(const BitVolume& first, const BitVolume& second, const Visit& visit)
-    {
-      const size_t nx = first.size_[0];
-      for (size_t row = 0; row < first.rows_; row++)
-      {
-        for (size_t w = 0; w < first.wordsPerRow_; w++)
-        {
-          uint64_t bits = first.words_[row * first.wordsPerRow_ + w] &
-                          second.words_[row * first.wordsPerRow_ + w];
-          while (bits != 0)
-          {
-            visit(row * nx + w * 64 + static_cast<size_t>(__builtin_ctzll(bits)));
-            bits &= bits - 1;
-          }
-        }
-      }
-    }
+    // Set operations with a set on the same grid, word by word.
+    void IntersectWith(const BitVolume& other);
+    void UniteWith(const BitVolume& other);
+    void Subtract(const BitVolume& other);
+    size_t Count() const;
 
     // visit(voxel) for every voxel of the set, in increasing index order.
     template <typename Visit>
     void ForEach(const Visit& visit) const
     {
-      ForEachInBoth(*this, *this, visit);
+      const size_t nx = size_[0];
+      for (size_t row = 0; row < rows_; row++)
+      {
+        for (size_t w = 0; w < wordsPerRow_; w++)
+        {
+          for (uint64_t bits = words_[row * wordsPerRow_ + w]; bits != 0; bits &= bits - 1)
+          {
+            visit(row * nx + w * 64 + static_cast<size_t>(__builtin_ctzll(bits)));
+          }
+        }
+      }
     }
 
   private:

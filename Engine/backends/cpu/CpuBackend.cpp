@@ -36,16 +36,13 @@ namespace disc
       {
         buffer->assign(n, 0.0);
       }
-      for (BitVolume* set : {&level.known, &level.unknown, &level.justFilled, &level.reach,
-                             &level.reachScratch})
+      for (BitVolume* set : {&level.known, &level.unknown, &level.frontier,
+                             &level.dilationScratch})
       {
         set->Reset(level.grid.size);
       }
-      level.candidates.clear();
-      level.candidates.reserve(n);
-      level.newA.assign(n, 0.0f);
-      level.newB.assign(n, 0.0f);
-      level.filled.assign(n, 0);
+      level.frontierList.clear();
+      level.frontierList.reserve(n);
       level.momentsRadius = {{-1, -1, -1}};
       level.hasCorrection = false;
     }

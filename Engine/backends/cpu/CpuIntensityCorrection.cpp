@@ -38,19 +38,22 @@ namespace disc
               std::min(j + r[1], size[1] - 1), std::max(k - r[2], 0), std::min(k + r[2], size[2] - 1)};
     }
 
-    // Eq. 8-10, one Jacobi pass over the candidates: every one with known neighbours in T takes
-    // their intensity-weighted average (the plain average if every weight underflows).
-    void FillPass(CpuLevel& level, const CorrectionSettings& settings, int threads)
+    // Eq. 8-10, one Jacobi pass over the frontier: every voxel of it takes the intensity-
+    // weighted average of its known neighbours in T (the plain average if every weight
+    // underflows). No frontier voxel is known, so none of the a, b written here is read in
+    // the same pass.
+    void FillFrontier(CpuLevel& level, const CorrectionSettings& settings, int threads)
     {
       const auto& size = level.grid.size;
       const size_t nx = size[0], slice = nx * size[1];
       const float invH2 = 1.0f / (settings.fillH * settings.fillH);
       const float* fixed = level.fixed.data();
-      const float* a = level.a.data();
-      const float* b = level.b.data();
-      // The cost of a candidate varies with its known neighbours: dynamic chunks balance it.
-      ParallelForDynamic(static_cast<int64_t>(level.candidates.size()), threads, [&](int64_t e) {
-        const size_t centre = level.candidates[e];
+      float* a = level.a.data();
+      float* b = level.b.data();
+      // The cost of a voxel varies with its known neighbours: dynamic chunks balance it.
+      ParallelForDynamic(static_cast<int64_t>(level.frontierList.size()), threads,
+                         [&](int64_t e) {
+        const size_t centre = level.frontierList[e];
         const Neighbourhood t = NeighbourhoodOf(centre, size, settings.fillRadius);
         const float sCentre = fixed[centre];
         float sumW = 0, sumWA = 0, sumWB = 0, sumA = 0, sumB = 0;
@@ -74,73 +77,40 @@ namespace disc
             }
           }
         }
-        level.filled[e] = known > 0;
-        if (known > 0)
-        {
-          level.newA[e] = sumW > 0 ? sumWA / sumW : sumA / known;
-          level.newB[e] = sumW > 0 ? sumWB / sumW : sumB / known;
-        }
+        // known >= 1: the frontier was found from the same known set.
+        a[centre] = sumW > 0 ? sumWA / sumW : sumA / known;
+        b[centre] = sumW > 0 ? sumWB / sumW : sumB / known;
       });
     }
 
-    // Runs fill passes until every masked voxel has a value or a pass fills nothing; voxels
-    // that no known voxel ever reaches get the identity correction (a = 1, b = 0). The first
-    // pass looks at every masked voxel. A later pass looks only at the unknown voxels in T of a
-    // voxel the last pass filled, since no other unknown voxel has gained a known neighbour:
-    // the filled voxels dilated by T, intersected with the unknown ones, in index order.
+    // Runs fill passes until every masked voxel has a value or a pass finds nothing to fill.
+    // A pass fills its frontier, the unknown voxels with a known voxel in T: the known set
+    // dilated by T, intersected with the unknown one, listed in index order. Voxels that no
+    // known voxel ever reaches keep the identity correction (a = 1, b = 0) they were given.
     void FillMasked(CpuLevel& level, const CorrectionSettings& settings, int threads)
     {
-      level.candidates.clear();
-      level.unknown.ForEach([&](size_t v) { level.candidates.push_back(static_cast<uint32_t>(v)); });
-      size_t unfilled = level.candidates.size();
+      size_t unfilled = level.unknown.Count();
       level.stats.maskedCount = static_cast<double>(unfilled);
       level.stats.fillPasses = 0;
       while (unfilled > 0)
       {
         level.stats.fillPasses++;
-        if (level.candidates.empty())
-        {
-          break;  // no known voxel reaches the rest: this pass would fill nothing
-        }
-        FillPass(level, settings, threads);
-        level.justFilled.Clear();
-        size_t filledNow = 0;
-        for (size_t e = 0; e < level.candidates.size(); e++)
-        {
-          if (level.filled[e])
-          {
-            const uint32_t v = level.candidates[e];
-            level.a[v] = level.newA[e];
-            level.b[v] = level.newB[e];
-            level.known.Insert(v);
-            level.unknown.Erase(v);
-            level.justFilled.Insert(v);
-            filledNow++;
-          }
-        }
-        if (filledNow == 0)
+        level.known.DilateInto(level.frontier, level.dilationScratch, settings.fillRadius,
+                               threads);
+        level.frontier.IntersectWith(level.unknown);
+        level.frontierList.clear();
+        level.frontier.ForEach(
+          [&](size_t v) { level.frontierList.push_back(static_cast<uint32_t>(v)); });
+        if (level.frontierList.empty())
         {
           break;  // no known voxel reaches the rest
         }
-        unfilled -= filledNow;
-        level.candidates.clear();
-        if (unfilled > 0)
-        {
-          level.justFilled.DilateInto(level.reach, level.reachScratch, settings.fillRadius,
-                                      threads);
-          BitVolume::ForEachInBoth(level.reach, level.unknown, [&](size_t v) {
-            level.candidates.push_back(static_cast<uint32_t>(v));
-          });
-        }
+        FillFrontier(level, settings, threads);
+        level.known.UniteWith(level.frontier);
+        level.unknown.Subtract(level.frontier);
+        unfilled -= level.frontierList.size();
       }
-      // The voxels no pass reached.
       level.stats.unfilledCount = static_cast<double>(unfilled);
-      level.unknown.ForEach([&](size_t v) {
-        level.a[v] = 1;
-        level.b[v] = 0;
-        level.known.Insert(v);
-      });
-      level.unknown.Clear();
     }
   }
 

@@ -40,16 +40,12 @@ namespace disc
     std::array<int, 3> momentsRadius{{-1, -1, -1}};  // radius the fixed moments were built for
     bool hasCorrection = false;      // a, b and S' hold a correction
 
-    // Weighted fill: voxels by their state, the pass's candidates and their results.
-    BitVolume known;         // valid, with a and b set
-    BitVolume unknown;       // masked by xi, waiting for the fill
-    BitVolume justFilled;    // filled by the last pass
-    BitVolume reach;         // justFilled dilated by T
-    BitVolume reachScratch;
-    std::vector<uint32_t> candidates;  // in index order
-    std::vector<float> newA;           // per candidate
-    std::vector<float> newB;
-    std::vector<uint8_t> filled;
+    // Weighted fill: the voxels by their state and the pass's frontier, as sets and a list.
+    BitVolume known;     // valid, with a and b set
+    BitVolume unknown;   // masked by xi, waiting for the fill
+    BitVolume frontier;  // unknown, with a known voxel in T
+    BitVolume dilationScratch;
+    std::vector<uint32_t> frontierList;  // in index order
 
     IterationStats stats;
   };
