@@ -1,8 +1,10 @@
 #pragma once
-// Host memory for the full-resolution downloads, allocated and touched by a thread of its own
-// while the levels run on the device: a fresh std::vector costs its page faults on first
-// write (for 512x512x136 floats about as long as the copy into it), and this moves them out of
-// the time after the levels. A download that finds no vector ready allocates its own.
+// Host memory for the full-resolution downloads, allocated and touched while the levels run
+// on the device: a fresh std::vector costs its page faults on first write (for 512x512x136
+// floats about as long as the copy into it), and this moves them out of the time after the
+// levels. Each vector is touched by a thread of its own: one thread for all of them took
+// longer than the levels at 512 (seven images of 57 ms each against 0.15 s). A download that
+// finds no vector ready allocates its own.
 #include <cstddef>
 #include <future>
 #include <new>
@@ -28,24 +30,21 @@ namespace disc
     {
       Discard();
       voxels_ = voxels;
-      try
+      for (int i = 0; i < count; i++)
       {
-        pending_ = std::async(std::launch::async, [voxels, count]() {
-          std::vector<std::vector<float>> images;
-          for (int i = 0; i < count; i++)
-          {
-            images.emplace_back(voxels);
-          }
-          return images;
-        });
-      }
-      catch (const std::system_error&)
-      {
-        // No thread to be had: the downloads allocate their own memory, as without a stock.
+        try
+        {
+          pending_.push_back(
+            std::async(std::launch::async, [voxels]() { return std::vector<float>(voxels); }));
+        }
+        catch (const std::system_error&)
+        {
+          break;  // no thread to be had: the other downloads allocate their own memory
+        }
       }
     }
 
-    // One of them, waiting for the thread if it is still at work; empty when none of `voxels`
+    // One of them, waiting for its thread if it is still at work; empty when none of `voxels`
     // floats is left.
     std::vector<float> Take(size_t voxels)
     {
@@ -53,39 +52,33 @@ namespace disc
       {
         return {};
       }
-      if (pending_.valid())
+      while (!pending_.empty())
       {
+        std::future<std::vector<float>> next = std::move(pending_.back());
+        pending_.pop_back();
         try
         {
-          ready_ = pending_.get();
+          return next.get();
         }
         catch (const std::bad_alloc&)
         {
-          ready_.clear();  // the download allocates its own, or reports the shortage itself
+          // the download allocates its own, or reports the shortage itself
         }
       }
-      if (ready_.empty())
-      {
-        return {};
-      }
-      std::vector<float> image = std::move(ready_.back());
-      ready_.pop_back();
-      return image;
+      return {};
     }
 
     void Discard()
     {
-      if (pending_.valid())
+      for (auto& image : pending_)
       {
-        pending_.wait();
-        pending_ = {};
+        image.wait();
       }
-      ready_.clear();
+      pending_.clear();
     }
 
   private:
     size_t voxels_ = 0;
-    std::future<std::vector<std::vector<float>>> pending_;
-    std::vector<std::vector<float>> ready_;
+    std::vector<std::future<std::vector<float>>> pending_;
   };
 }

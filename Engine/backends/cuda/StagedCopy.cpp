@@ -17,6 +17,26 @@ namespace disc
       // a whole number of floats.
       constexpr size_t kChunkBytes = size_t(8) << 20;
 
+      // The host side of a chunk's copy, in parts on cores of their own: one core copies about
+      // 8 GB/s, a third of the DMA's rate, and was the staged copy's limit (18 ms for each
+      // 512x512x136 image against 2.6 ms of DMA).
+      void CopyInParts(unsigned char* to, const unsigned char* from, size_t bytes)
+      {
+        constexpr int kParts = 4;
+        const size_t part = (bytes + kParts - 1) / kParts;
+#if defined(_OPENMP)
+#  pragma omp parallel for schedule(static) num_threads(kParts)
+#endif
+        for (int p = 0; p < kParts; p++)
+        {
+          const size_t begin = std::min(bytes, p * part), end = std::min(bytes, begin + part);
+          if (end > begin)
+          {
+            std::memcpy(to + begin, from + begin, end - begin);
+          }
+        }
+      }
+
       class Staging
       {
       public:
@@ -63,7 +83,7 @@ namespace disc
               const size_t length = Length(previous, bytes);
               if (inPlace)
               {
-                std::memcpy(reinterpret_cast<unsigned char*>(into.data()) +
+                CopyInParts(reinterpret_cast<unsigned char*>(into.data()) +
                               previous * kChunkBytes,
                             chunk, length);
               }
@@ -93,7 +113,7 @@ namespace disc
             {
               Wait(c % 2);
             }
-            std::memcpy(chunks_[c % 2].Get(), host + c * kChunkBytes, Length(c, bytes));
+            CopyInParts(chunks_[c % 2].Get(), host + c * kChunkBytes, Length(c, bytes));
             CheckCuda(cudaMemcpyAsync(device + c * kChunkBytes, chunks_[c % 2].Get(),
                                       Length(c, bytes), cudaMemcpyHostToDevice, stream),
                       "upload");
