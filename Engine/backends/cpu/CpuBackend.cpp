@@ -7,13 +7,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <utility>
 
 namespace disc
 {
   namespace
   {
-    void Allocate(CpuLevel& level, const Geometry& grid, int shrink)
+    void Allocate(CpuLevel& level, const Geometry& grid, int shrink, int threads)
     {
       level.grid = grid;
       level.shrink = shrink;
@@ -22,20 +23,31 @@ namespace disc
                         grid.spacing[2] * grid.spacing[2]) / 3.0;
       level.invK = static_cast<float>(1.0 / k);
       const size_t n = level.voxels;
-      for (auto* buffer : {&level.fixed, &level.moving, &level.warped, &level.corrected,
-                           &level.smoothScratch, &level.field[0], &level.field[1],
-                           &level.field[2]})
-      {
-        buffer->assign(n, 0.0f);
-      }
-      level.a.assign(n, 1.0f);
-      level.b.assign(n, 0.0f);
-      level.valid.assign(n, 0);
-      for (auto* buffer : {&level.count, &level.sumS, &level.sumS2, &level.sumM, &level.sumM2,
-                           &level.boxInput, &level.boxScratch})
-      {
-        buffer->assign(n, 0.0);
-      }
+      // A fresh buffer's first writes cost a page fault per page, about as long as the writes
+      // themselves (97 bytes a voxel: 0.4 GB at 256x256x68): the buffers are filled one per
+      // task, on every thread.
+      std::vector<float>* floats[] = {&level.fixed, &level.moving, &level.warped,
+                                      &level.corrected, &level.smoothScratch, &level.field[0],
+                                      &level.field[1], &level.field[2], &level.a, &level.b};
+      std::vector<double>* doubles[] = {&level.count, &level.sumS, &level.sumS2, &level.sumM,
+                                        &level.sumM2, &level.boxInput, &level.boxScratch};
+      const int floatCount = static_cast<int>(std::size(floats));
+      const int doubleCount = static_cast<int>(std::size(doubles));
+      ParallelTasks(doubleCount + floatCount + 1, threads, [&](int task) {
+        if (task < doubleCount)
+        {
+          doubles[task]->assign(n, 0.0);
+        }
+        else if (task < doubleCount + floatCount)
+        {
+          std::vector<float>& buffer = *floats[task - doubleCount];
+          buffer.assign(n, &buffer == &level.a ? 1.0f : 0.0f);
+        }
+        else
+        {
+          level.valid.assign(n, 0);
+        }
+      });
       for (BitVolume* set : {&level.known, &level.unknown, &level.frontier,
                              &level.dilationScratch})
       {
@@ -66,9 +78,11 @@ namespace disc
       throw Exception(ErrorKind::Internal, "CPU back end: inputs of different sizes");
     }
     fullGrid_ = fixed.geometry;
-    fullFixed_ = fixed.voxels;
-    fullMoving_ = moving.voxels;
-    fullValid_ = valid.voxels;
+    ParallelTasks(3, threads_, [&](int task) {  // three first-touched copies, side by side
+      if (task == 0) fullFixed_ = fixed.voxels;
+      if (task == 1) fullMoving_ = moving.voxels;
+      if (task == 2) fullValid_ = valid.voxels;
+    });
     level_ = CpuLevel();
     spareFull_ = CpuLevel();
   }
@@ -99,7 +113,7 @@ namespace disc
   double CpuBackend::MedianPatchRatio(const std::array<int, 3>& patchRadius)
   {
     CpuLevel& full = spareFull_;
-    Allocate(full, fullGrid_, 1);
+    Allocate(full, fullGrid_, 1, threads_);
     DownsampleToLevel(fullGrid_, fullFixed_, fullMoving_, fullValid_, full, threads_);
     full.warped = full.moving;
     ComputeFixedMoments(full, patchRadius, threads_);
@@ -131,7 +145,7 @@ namespace disc
     const bool reuse = shrink == 1 && spareFull_.voxels == grid.VoxelCount();
     level_ = reuse ? std::move(spareFull_) : CpuLevel();
     spareFull_ = CpuLevel();
-    Allocate(level_, grid, shrink);
+    Allocate(level_, grid, shrink, threads_);
     DownsampleToLevel(fullGrid_, fullFixed_, fullMoving_, fullValid_, level_, threads_);
     if (previous.voxels > 0)
     {
@@ -181,10 +195,7 @@ namespace disc
   {
     DisplacementField field;
     field.geometry = level_.grid;
-    for (int c = 0; c < 3; c++)
-    {
-      field.axis[c] = level_.field[c];
-    }
+    ParallelTasks(3, threads_, [&](int c) { field.axis[c] = level_.field[c]; });
     return field;
   }
 

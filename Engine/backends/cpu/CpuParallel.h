@@ -39,6 +39,20 @@ namespace disc
     (void) threads;
   }
 
+  // body(task) for a few large tasks of different sizes, each handed to the next free thread.
+  template <typename Body>
+  void ParallelTasks(int count, int threads, const Body& body)
+  {
+#if defined(_OPENMP)
+#  pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+#endif
+    for (int task = 0; task < count; task++)
+    {
+      body(task);
+    }
+    (void) threads;
+  }
+
   // Sums body(i) in double, with a fixed split so the result does not depend on scheduling.
   template <typename Body>
   double ParallelSum(int64_t count, int threads, const Body& body)
