@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstring>
 #include <mutex>
+#include <thread>
 
 namespace disc
 {
@@ -17,17 +18,19 @@ namespace disc
       // a whole number of floats.
       constexpr size_t kChunkBytes = size_t(8) << 20;
 
-      // The host side of a chunk's copy, in parts on cores of their own: one core copies about
-      // 8 GB/s, a third of the DMA's rate, and was the staged copy's limit (18 ms for each
-      // 512x512x136 image against 2.6 ms of DMA).
+      // The host side of a chunk's copy, in parts on cores of their own (up to 8): one core
+      // copies about 7 GB/s, a third of the DMA's rate, and was the staged copy's limit. On
+      // the H100 machine one image of 512x512x136 copies in 19.6 ms on one core, 6.2-7.2 ms on
+      // four, 4.1-4.6 ms on eight, 3.5-3.7 ms on sixteen.
       void CopyInParts(unsigned char* to, const unsigned char* from, size_t bytes)
       {
-        constexpr int kParts = 4;
-        const size_t part = (bytes + kParts - 1) / kParts;
+        static const int parts =
+          static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+        const size_t part = (bytes + parts - 1) / parts;
 #if defined(_OPENMP)
-#  pragma omp parallel for schedule(static) num_threads(kParts)
+#  pragma omp parallel for schedule(static) num_threads(parts)
 #endif
-        for (int p = 0; p < kParts; p++)
+        for (int p = 0; p < parts; p++)
         {
           const size_t begin = std::min(bytes, p * part), end = std::min(bytes, begin + part);
           if (end > begin)
