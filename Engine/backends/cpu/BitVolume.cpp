@@ -53,6 +53,27 @@ namespace disc
     return count;
   }
 
+  void BitVolume::UniteRowsAlong(const BitVolume& from, BitVolume& into, int axis, int radius,
+                                 int threads)
+  {
+    const int ny = from.size_[1], count = from.size_[axis];
+    const int64_t stride = axis == 1 ? 1 : ny;  // rows between neighbours along the axis
+    const size_t words = from.wordsPerRow_;
+    ParallelFor(static_cast<int64_t>(from.rows_), threads, [&](int64_t row) {
+      const int at = static_cast<int>(axis == 1 ? row % ny : row / ny);
+      uint64_t* out = &into.words_[row * words];
+      std::fill(out, out + words, 0);
+      for (int d = std::max(-radius, -at); d <= std::min(radius, count - 1 - at); d++)
+      {
+        const uint64_t* in = &from.words_[(row + d * stride) * words];
+        for (size_t w = 0; w < words; w++)
+        {
+          out[w] |= in[w];
+        }
+      }
+    });
+  }
+
   void BitVolume::DilateInto(BitVolume& into, BitVolume& scratch,
                              const std::array<int, 3>& radius, int threads) const
   {
@@ -88,32 +109,7 @@ namespace disc
     });
 
     // Along y, then z: a row becomes the union of the rows within the radius.
-    const int ny = size_[1], nz = size_[2];
-    ParallelFor(static_cast<int64_t>(rows_), threads, [&](int64_t row) {
-      const int y = static_cast<int>(row % ny), z = static_cast<int>(row / ny);
-      uint64_t* out = &scratch.words_[row * words];
-      std::fill(out, out + words, 0);
-      for (int yy = std::max(y - radius[1], 0); yy <= std::min(y + radius[1], ny - 1); yy++)
-      {
-        const uint64_t* in = &into.words_[RowStart(yy, z)];
-        for (size_t w = 0; w < words; w++)
-        {
-          out[w] |= in[w];
-        }
-      }
-    });
-    ParallelFor(static_cast<int64_t>(rows_), threads, [&](int64_t row) {
-      const int y = static_cast<int>(row % ny), z = static_cast<int>(row / ny);
-      uint64_t* out = &into.words_[row * words];
-      std::fill(out, out + words, 0);
-      for (int zz = std::max(z - radius[2], 0); zz <= std::min(z + radius[2], nz - 1); zz++)
-      {
-        const uint64_t* in = &scratch.words_[RowStart(y, zz)];
-        for (size_t w = 0; w < words; w++)
-        {
-          out[w] |= in[w];
-        }
-      }
-    });
+    UniteRowsAlong(into, scratch, 1, radius[1], threads);
+    UniteRowsAlong(scratch, into, 2, radius[2], threads);
   }
 }

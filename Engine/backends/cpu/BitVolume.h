@@ -66,6 +66,10 @@ namespace disc
     }
 
   private:
+    // `into`'s row (y, z) becomes the union of `from`'s rows within `radius` along `axis`
+    // (1: y, 2: z).
+    static void UniteRowsAlong(const BitVolume& from, BitVolume& into, int axis, int radius,
+                               int threads);
     size_t RowStart(int y, int z) const
     {
       return (static_cast<size_t>(z) * size_[1] + y) * wordsPerRow_;

@@ -33,7 +33,7 @@ namespace disc
                                         &level.sumM2, &level.boxInput, &level.boxScratch};
       const int floatCount = static_cast<int>(std::size(floats));
       const int doubleCount = static_cast<int>(std::size(doubles));
-      ParallelTasks(doubleCount + floatCount + 1, threads, [&](int task) {
+      ParallelForDynamic(doubleCount + floatCount + 1, threads, [&](int64_t task) {
         if (task < doubleCount)
         {
           doubles[task]->assign(n, 0.0);
@@ -47,7 +47,7 @@ namespace disc
         {
           level.valid.assign(n, 0);
         }
-      });
+      }, 1);
       for (BitVolume* set : {&level.known, &level.unknown, &level.frontier,
                              &level.dilationScratch})
       {
@@ -78,11 +78,11 @@ namespace disc
       throw Exception(ErrorKind::Internal, "CPU back end: inputs of different sizes");
     }
     fullGrid_ = fixed.geometry;
-    ParallelTasks(3, threads_, [&](int task) {  // three first-touched copies, side by side
+    ParallelForDynamic(3, threads_, [&](int64_t task) {  // three first-touched copies at once
       if (task == 0) fullFixed_ = fixed.voxels;
       if (task == 1) fullMoving_ = moving.voxels;
       if (task == 2) fullValid_ = valid.voxels;
-    });
+    }, 1);
     level_ = CpuLevel();
     spareFull_ = CpuLevel();
   }
@@ -195,7 +195,7 @@ namespace disc
   {
     DisplacementField field;
     field.geometry = level_.grid;
-    ParallelTasks(3, threads_, [&](int c) { field.axis[c] = level_.field[c]; });
+    ParallelForDynamic(3, threads_, [&](int64_t c) { field.axis[c] = level_.field[c]; }, 1);
     return field;
   }
 

@@ -25,32 +25,20 @@ namespace disc
     (void) threads;
   }
 
-  // The same with chunks handed out as threads become free, for bodies of uneven cost.
+  // The same with chunks of `chunk` items handed out as threads become free, for bodies of
+  // uneven cost (chunk 1: a few large tasks of different sizes).
   template <typename Body>
-  void ParallelForDynamic(int64_t count, int threads, const Body& body)
+  void ParallelForDynamic(int64_t count, int threads, const Body& body, int chunk = 1024)
   {
 #if defined(_OPENMP)
-#  pragma omp parallel for schedule(dynamic, 1024) num_threads(threads)
+#  pragma omp parallel for schedule(dynamic, chunk) num_threads(threads)
 #endif
     for (int64_t i = 0; i < count; i++)
     {
       body(i);
     }
     (void) threads;
-  }
-
-  // body(task) for a few large tasks of different sizes, each handed to the next free thread.
-  template <typename Body>
-  void ParallelTasks(int count, int threads, const Body& body)
-  {
-#if defined(_OPENMP)
-#  pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-#endif
-    for (int task = 0; task < count; task++)
-    {
-      body(task);
-    }
-    (void) threads;
+    (void) chunk;
   }
 
   // Sums body(i) in double, with a fixed split so the result does not depend on scheduling.
