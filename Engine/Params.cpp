@@ -63,6 +63,7 @@ namespace disc
     p.fovMarginMm = 0.0;
     p.stopRelative = 0.0;
     p.fullLevelStopWindow = 0;
+    p.fillH = 100.0;
     return p;
   }
 

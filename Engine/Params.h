@@ -105,7 +105,7 @@ namespace disc
     // Intensity correction (DISC only). Half-sizes of the boxes along x, y, z.
     std::array<int, 3> patchRadius{{1, 1, 1}};  // 3x3x3 patch for a and b
     std::array<int, 3> fillRadius{{3, 3, 1}};   // 7x7x3 neighbourhood T of the weighted fill
-    double fillH = 100.0;                       // h of w = exp(-(Is(i)-Is(x))^2 / h^2), HU
+    double fillH = 50.0;                        // h of w = exp(-(Is(i)-Is(x))^2 / h^2), HU
 
     // Mask thresholds. NaN = derive: HU0 = max(2|dHU|, hu0Floor), a_min/a_max =
     // aMinFactor/aMaxFactor x median(a) measured before DIR.

@@ -19,7 +19,7 @@ namespace disc
   {
     std::array<int, 3> patchRadius{{1, 1, 1}};
     std::array<int, 3> fillRadius{{3, 3, 1}};
-    float fillH = 100;
+    float fillH = 50;
     float hu0 = 100;
     float aMin = 0.5f;
     float aMax = 1.5f;

@@ -23,16 +23,17 @@ namespace
     return c;
   }
 
-  // Measured on 2026-12-22 with a in [0.1, 2] x median(a) and FullLevelStopWindow 20
-  // (disc-report --size small --seeds 1, engine defaults, CPU; TestBed/results/2026-12-22-full-level;
-  // 2.04 / 3.88 mm and 1.19 mm with the full level's window 10); the engine is not
-  // bit-reproducible, hence the margins. With the published range it measured 2.10 / 4.21 mm and
-  // moved 1.13 mm on the identity (2026-12-22-delivered), with the published stopping rule alone
-  // 3.59 / 6.07 mm and 1.63 mm, and without FovMargin 4.16 / 7.86 mm and 4.89 mm. The identity
-  // bound guards against the drift; the goal of issue 14 (< 0.3 mm) is below today's value.
-  const double kMeasuredMeanMm = 2.03, kMeanBoundMm = 2.5;
-  const double kMeasuredP95Mm = 3.92, kP95BoundMm = 4.8;
-  const double kMeasuredIdentityMm = 1.17, kIdentityBoundMm = 1.7;
+  // Measured on 2026-12-22 with a in [0.1, 2] x median(a), FullLevelStopWindow 20 and FillH 50
+  // (disc-report --size small --seeds 1, engine defaults, CPU; TestBed/results/2026-12-22-fill-h;
+  // 2.03 / 3.92 mm and 1.17 mm with FillH 100, 2.04 / 3.88 mm and 1.19 mm with the full level's
+  // window 10); the engine is not bit-reproducible, hence the margins. With the published range
+  // it measured 2.10 / 4.21 mm and moved 1.13 mm on the identity (2026-12-22-delivered), with the
+  // published stopping rule alone 3.59 / 6.07 mm and 1.63 mm, and without FovMargin 4.16 / 7.86 mm
+  // and 4.89 mm. The identity bound guards against the drift; the goal of issue 14 (< 0.3 mm) is
+  // below today's value.
+  const double kMeasuredMeanMm = 2.02, kMeanBoundMm = 2.5;
+  const double kMeasuredP95Mm = 3.88, kP95BoundMm = 4.8;
+  const double kMeasuredIdentityMm = 1.13, kIdentityBoundMm = 1.7;
 
   // The field alone, DISC on the CPU, from `ct` to the case's CBCT.
   CaseResult RegisterOnCpu(const SyntheticCase& c, const Image& ct)
