@@ -134,6 +134,11 @@ namespace disc
                       (ahead ? "" : " (no)");
           }
         }
+        for (const auto& failure : c.peerFailures)
+        {
+          // A peer that failed cannot be compared: the target stays unmet, and the cell says why.
+          versus += (versus.empty() ? "" : ", ") + failure.substr(0, failure.find(':')) + " failed (no)";
+        }
         ok = ok && c.peerFailures.empty();
         peers.met = peers.met && ok && !versus.empty();
         peers.values.push_back(versus.empty() ? "no peer run" : versus + " vs " + FormatNumber(d.fieldErrorBody.mean, 2) + " mm");
