@@ -110,7 +110,7 @@ namespace disc
     // Mask thresholds. NaN = derive: HU0 = max(2|dHU|, hu0Floor), a_min/a_max =
     // aMinFactor/aMaxFactor x median(a) measured before DIR.
     double hu0 = NAN;
-    double hu0Floor = 50.0;  // keeps HU0 usable when the CBCT has no global offset
+    double hu0Floor = 100.0;  // keeps HU0 usable when the CBCT has little global offset
     double aMin = NAN;
     double aMax = NAN;
     // 0.1 / 2 rather than the published 0.5 / 1.5: a low a is a flat CT patch under CBCT noise,

@@ -23,8 +23,9 @@ namespace
     return c;
   }
 
-  // Measured on 2026-12-22 with a in [0.1, 2] x median(a), FullLevelStopWindow 20 and FillH 50
-  // (disc-report --size small --seeds 1, engine defaults, CPU; TestBed/results/2026-12-22-fill-h;
+  // Measured on 2026-12-22 with a in [0.1, 2] x median(a), FullLevelStopWindow 20, FillH 50 and
+  // HU0Floor 100, which changes nothing measurable on this case (disc-report --size small
+  // --seeds 1, engine defaults, CPU; TestBed/results/2026-12-22-fill-h;
   // 2.03 / 3.92 mm and 1.17 mm with FillH 100, 2.04 / 3.88 mm and 1.19 mm with the full level's
   // window 10); the engine is not bit-reproducible, hence the margins. With the published range
   // it measured 2.10 / 4.21 mm and moved 1.13 mm on the identity (2026-12-22-delivered), with the
