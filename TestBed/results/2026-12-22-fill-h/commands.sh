@@ -15,3 +15,8 @@ for h in 50 70 35; do
 done
 # At 83f4079 (FillH 50 by default), every peer:
 $B/disc-report/disc-report --out $C/paper-peers-83f4079 $cases --identity on --threads 2
+# The small real-CT cases with FillH 50 and 100 (small-real-h50/, small-real-h100/):
+for h in 50 100; do
+  $B/disc-report/disc-report --out $C/small-real-h$h --case $R/small-pelvic-seed3 --case $R/small-pancreas-seed4 \
+    --identity on --threads 2 --peers none --fill-h $h
+done
