@@ -100,7 +100,7 @@ namespace disc
     EXPECT_EQ(visited.size(), expected.size()) << "each voxel once, none in a row's padding";
   }
 
-  TEST(BitVolume, SetOperationsAndVisitsInIndexOrder)
+  TEST(BitVolume, SetOperationsMembershipAndVisitsInIndexOrder)
   {
     const auto first = RandomVoxels(3, 0.5), second = RandomVoxels(4, 0.5);
     std::vector<size_t> both, either, onlyFirst;
@@ -119,8 +119,7 @@ namespace disc
     EXPECT_EQ(Members(unionSet), either);
     EXPECT_EQ(Members(difference), onlyFirst);
     EXPECT_EQ(unionSet.Count(), either.size());
-    difference.Erase(onlyFirst.front());
-    EXPECT_FALSE(difference.Contains(onlyFirst.front()));
-    EXPECT_TRUE(difference.Contains(onlyFirst.back()));
+    EXPECT_TRUE(difference.Contains(onlyFirst.front()));
+    EXPECT_FALSE(difference.Contains(both.front()));
   }
 }

@@ -18,10 +18,7 @@ namespace disc
     void Reset(const std::array<int, 3>& size);
     void Clear();
 
-    const std::array<int, 3>& Size() const { return size_; }
-
     void Insert(size_t voxel) { Word(voxel) |= Bit(voxel); }
-    void Erase(size_t voxel) { Word(voxel) &= ~Bit(voxel); }
     bool Contains(size_t voxel) const { return (words_[WordIndex(voxel)] & Bit(voxel)) != 0; }
 
     // Bit k set where voxel (x0 + k, y, z) is in the set, for x0 <= x0 + k <= x1, x1 - x0 < 63.

@@ -1,12 +1,12 @@
 #include "StagedCopy.h"
 
+#include "../cpu/CpuParallel.h"
 #include "CudaCheck.h"
 #include "PinnedBuffer.h"
 
 #include <algorithm>
 #include <cstring>
 #include <mutex>
-#include <thread>
 
 namespace disc
 {
@@ -19,25 +19,17 @@ namespace disc
       constexpr size_t kChunkBytes = size_t(8) << 20;
 
       // The host side of a chunk's copy, in parts on cores of their own (up to 8): one core
-      // copies about 7 GB/s, a third of the DMA's rate, and was the staged copy's limit. On
+      // copies about 7 GB/s, an eighth of the DMA's rate, and was the staged copy's limit. On
       // the H100 machine one image of 512x512x136 copies in 19.6 ms on one core, 6.2-7.2 ms on
-      // four, 4.1-4.6 ms on eight, 3.5-3.7 ms on sixteen.
+      // four, 4.1-4.6 ms on eight, 3.5-3.7 ms on sixteen (its DMA takes 2.6 ms).
       void CopyInParts(unsigned char* to, const unsigned char* from, size_t bytes)
       {
-        static const int parts =
-          static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 8u));
+        static const int parts = std::min(8, HardwareThreads());
         const size_t part = (bytes + parts - 1) / parts;
-#if defined(_OPENMP)
-#  pragma omp parallel for schedule(static) num_threads(parts)
-#endif
-        for (int p = 0; p < parts; p++)
-        {
+        ParallelFor(parts, parts, [&](int64_t p) {
           const size_t begin = std::min(bytes, p * part), end = std::min(bytes, begin + part);
-          if (end > begin)
-          {
-            std::memcpy(to + begin, from + begin, end - begin);
-          }
-        }
+          std::memcpy(to + begin, from + begin, end - begin);
+        });
       }
 
       class Staging
