@@ -92,6 +92,10 @@ namespace disc
                    "Gaussian sigma of the CT before the forces and the correction, mm, to meet the CBCT's "
                    "resolution (0: the CT as it is)"},
           p.ctBlurMm, Range::Between(0, 10));
+    visit(ParamKey{"ShadingSigma", "--shading-sigma", "MM",
+                   "Gaussian sigma of the CBCT shading flattened before the deformable stage, mm (0: the global "
+                   "shift alone)"},
+          p.shadingSigmaMm, Range::Between(0, 500));
     visit(ParamKey{"FovMargin", "--fov-margin", "MM",
                    "band inside the edge of the CBCT's field of view (and of the CT's coverage) without force or "
                    "correction, mm (0: force up to the edge)"},

@@ -60,6 +60,7 @@ namespace disc
     p.aMinFactor = 0.5;
     p.aMaxFactor = 1.5;
     p.ctBlurMm = 0.0;
+    p.shadingSigmaMm = 0.0;
     p.fovMarginMm = 0.0;
     p.stopRelative = 0.0;
     p.fullLevelStopWindow = 0;

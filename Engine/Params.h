@@ -129,6 +129,11 @@ namespace disc
     // (pipeline/ResolutionMatch.h): the planning CT is sharper than an FDK CBCT. 0 = off.
     double ctBlurMm = 0.0;
 
+    // Gaussian sigma (mm) of the CBCT shading that is flattened before the deformable stage
+    // (pipeline/ShadingFlattening.h): the smooth part of CT - CBCT over soft tissue, around its
+    // mean, so dHU and HU0 stay as published. 0 = off (the global shift alone).
+    double shadingSigmaMm = 0.0;
+
     // Band (mm, in-plane and along the slices) inside the edge of the valid region where the
     // deformable stage has no force and no correction: truncation bands and shading at a
     // CBCT's field-of-view edge push the field one way where the body crosses the edge and

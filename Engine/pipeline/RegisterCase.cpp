@@ -9,6 +9,7 @@
 #include "Resampling.h"
 #include "ResolutionMatch.h"
 #include "RigidPlausibility.h"
+#include "ShadingFlattening.h"
 #include "StructurePropagation.h"
 #include "backends/BackendFactory.h"
 
@@ -250,9 +251,10 @@ namespace disc
     {
       auto backend = CreateBackend(input.params.device, context.GetLogSink());
       const IndexBox box = Grown(BoundingBox(valid), kDeformableMargin, cbct.geometry);
-      const Image boxFixed = Crop(cbct, box);
       const Image boxMoving = Crop(moving, box);
       const Mask boxValid = Crop(forceRegion, box);
+      // Over the engine's own mask, so the dHU it measures is the one it measured before.
+      const Image boxFixed = FlattenShading(Crop(cbct, box), boxMoving, boxValid, input.params.shadingSigmaMm);
       RegistrationInputs inputs;
       inputs.fixed = &boxFixed;
       inputs.moving = &boxMoving;
