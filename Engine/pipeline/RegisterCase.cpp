@@ -12,10 +12,12 @@
 #include "ShadingFlattening.h"
 #include "StructurePropagation.h"
 #include "backends/BackendFactory.h"
+#include "backends/cpu/CpuParallel.h"
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <iomanip>
 #include <sstream>
 
@@ -49,29 +51,38 @@ namespace disc
                                   const Image& moving)
     {
       RegistrationResult full = std::move(boxed);
-      DisplacementField field;  // each component is a pasted image below: nothing to allocate here
+      // Each whole-grid image is a new allocation (142 MB at 512x512x136) whose first touch costs
+      // about as much as filling it: one task per image, so they are touched on several cores
+      // (one after the other they took about 0.3 s of the deformable stage at 512).
+      std::vector<std::function<void()>> tasks;
+      DisplacementField field;
       field.geometry = cbct.geometry;
       for (int a = 0; a < 3; a++)
       {
-        Image component(full.field.geometry);
-        component.voxels = std::move(full.field.axis[a]);
-        Image whole(cbct.geometry, 0.0f);
-        Paste(component, box, whole);
-        field.axis[a] = std::move(whole.voxels);
+        tasks.push_back([&, a]() {
+          Image component(full.field.geometry);
+          component.voxels = std::move(full.field.axis[a]);
+          Image whole(cbct.geometry, 0.0f);
+          Paste(component, box, whole);
+          field.axis[a] = std::move(whole.voxels);
+        });
       }
-      full.field = std::move(field);
-      auto expand = [&](Image& part, Image whole) {
-        if (part.voxels.empty())
+      auto expand = [&](Image& part, std::function<Image()> wholeImage) {
+        if (!part.voxels.empty())  // empty: not asked for
         {
-          return;  // not asked for
+          tasks.push_back([&part, &box, wholeImage]() {
+            Image whole = wholeImage();
+            Paste(part, box, whole);
+            part = std::move(whole);
+          });
         }
-        Paste(part, box, whole);
-        part = std::move(whole);
       };
-      expand(full.deformedMoving, moving);
-      expand(full.correctedFixed, cbct);
-      expand(full.a, Image(cbct.geometry, 1.0f));
-      expand(full.b, Image(cbct.geometry, 0.0f));
+      expand(full.deformedMoving, [&]() { return moving; });
+      expand(full.correctedFixed, [&]() { return cbct; });
+      expand(full.a, [&]() { return Image(cbct.geometry, 1.0f); });
+      expand(full.b, [&]() { return Image(cbct.geometry, 0.0f); });
+      ParallelForDynamic(static_cast<int64_t>(tasks.size()), HardwareThreads(), [&](int64_t t) { tasks[t](); }, 1);
+      full.field = std::move(field);
       return full;
     }
 
