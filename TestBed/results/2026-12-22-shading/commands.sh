@@ -33,3 +33,14 @@ $B/disc-report/disc-report --out $C/fin-real-s25 --seeds none --real $S/pancreas
   --peers none --shading-sigma 25
 # Adding S in full (dHU near 0, HU0 at its floor) was a throwaway patch (an environment switch in
 # df196f8's working tree, not committed): paper-f25.
+# The flattening with larger patches (df196f8).
+for p in 2,2,1 2,2,2; do
+  $B/disc-report/disc-report --out $C/pp-${p//,/-} $cases --identity on --threads 2 --peers none --shading-sigma 25 \
+    --patch-radius $p
+done
+$B/disc-report/disc-report --out $C/ps-2-2-1 --size small --seeds 1,2 --peers none --identity on --threads 2 \
+  --shading-sigma 25 --patch-radius 2,2,1
+$B/disc-report/disc-report --out $C/psr-2-2-1 $small_real --peers none --identity on --threads 2 \
+  --shading-sigma 25 --patch-radius 2,2,1
+# The mask on the patch means was a throwaway CPU patch (DISC_PMHU=T in CpuIntensityCorrection.cpp,
+# not committed): pm-15, pm-25 are the same command as fin-paper-s25 with it.
