@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <future>
 #include <iomanip>
 #include <sstream>
 
@@ -44,6 +45,9 @@ namespace disc
 
     // Voxels kept around the valid box, so that the field's smoothing sees its neighbourhood.
     constexpr int kDeformableMargin = 4;
+
+    // Structures propagated at once (at most one per hardware thread).
+    constexpr int kPropagationsAtOnce = 8;
 
     // The result of a registration on `box` of the CBCT grid, on the whole grid: zero field,
     // the rigidly resampled CT, the CBCT, a = 1 and b = 0 beyond the box.
@@ -280,13 +284,29 @@ namespace disc
       const Mask clipRegion = ErodeInPlane(fov);
       PropagationOptions options;
       options.clipRegion = &clipRegion;
-      for (const Structure& s : structures)
+      // The structures are independent, and most of each one's time is serial passes over the
+      // whole CBCT grid (the longest displacement, the clipping, the contours): a few at once,
+      // each on a thread of its own (a batch holds a grid-sized label per structure).
+      const size_t count = structures.size();
+      const size_t batch = static_cast<size_t>(std::min(HardwareThreads(), kPropagationsAtOnce));
+      result.structures.resize(count);
+      result.propagation.resize(count);
+      for (size_t first = 0; first < count; first += batch)
       {
         context.CheckCancel();
-        context.Report(Stage::Propagation, static_cast<double>(result.structures.size()) / structures.size());
-        PropagationReport& kept = result.propagation.emplace_back();
-        result.structures.push_back(
-          PropagateStructure(s, ctGrid, result.registration.field, result.rigid.transform, options, &kept));
+        context.Report(Stage::Propagation, static_cast<double>(first) / count);
+        std::vector<std::future<Structure>> running;
+        for (size_t s = first; s < std::min(count, first + batch); s++)
+        {
+          running.push_back(std::async(std::launch::async, [&, s]() {
+            return PropagateStructure(structures[s], ctGrid, result.registration.field, result.rigid.transform,
+                                      options, &result.propagation[s]);
+          }));
+        }
+        for (size_t s = first; s < first + running.size(); s++)
+        {
+          result.structures[s] = running[s - first].get();
+        }
       }
     }
   }
