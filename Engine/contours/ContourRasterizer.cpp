@@ -1,5 +1,7 @@
 #include "ContourRasterizer.h"
 
+#include "backends/cpu/CpuParallel.h"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -82,10 +84,15 @@ namespace disc
       }
       slices[k].push_back(std::move(polygon));
     }
+    // Slices are independent, and a large structure takes a core long: the pancreas CT's body
+    // outline (a 509x422x79 label) took 0.49 s.
+    std::vector<const std::pair<const int, std::vector<std::vector<Point2>>>*> work;
     for (const auto& slice : slices)
     {
-      FillSlice(slice.second, grid, slice.first, mask);
+      work.push_back(&slice);
     }
+    ParallelForDynamic(static_cast<int64_t>(work.size()), HardwareThreads(),
+                       [&](int64_t s) { FillSlice(work[s]->second, grid, work[s]->first, mask); }, 1);
     if (skipped != nullptr)
     {
       *skipped = rejected;
