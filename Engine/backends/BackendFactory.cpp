@@ -62,4 +62,39 @@ namespace disc
     return CreateCpuBackend();
 #endif
   }
+
+  BackendInPreparation::BackendInPreparation(DeviceChoice choice) :
+    relay_(std::make_shared<Relay>())
+  {
+    std::shared_ptr<Relay> relay = relay_;
+    const LogSink sink = [relay](LogLevel level, const std::string& message) {
+      std::lock_guard<std::mutex> lock(relay->mutex);
+      if (!relay->passingOn)
+      {
+        relay->kept.emplace_back(level, message);
+      }
+      else if (relay->target)
+      {
+        relay->target(level, message);
+      }
+    };
+    creation_ = std::async(std::launch::async, [choice, sink]() { return CreateBackend(choice, sink); });
+  }
+
+  std::unique_ptr<IBackend> BackendInPreparation::Take(const LogSink& log)
+  {
+    std::unique_ptr<IBackend> backend = creation_.get();
+    std::lock_guard<std::mutex> lock(relay_->mutex);
+    relay_->target = log;
+    relay_->passingOn = true;
+    for (const auto& [level, message] : relay_->kept)
+    {
+      if (log)
+      {
+        log(level, message);
+      }
+    }
+    relay_->kept.clear();
+    return backend;
+  }
 }

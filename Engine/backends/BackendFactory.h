@@ -4,8 +4,12 @@
 #include "../Log.h"
 #include "IBackend.h"
 
+#include <future>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace disc
 {
@@ -14,4 +18,30 @@ namespace disc
 
   // Throws Exception(Device) when Cuda is asked for and cannot be used.
   std::unique_ptr<IBackend> CreateBackend(DeviceChoice choice, const LogSink& log);
+
+  // CreateBackend on a thread of its own, started early: creating CUDA's context takes a few
+  // tenths of a second, which the stages before the deformable one can hide. What the back end
+  // logs before it is taken is kept and passed on, in order, by Take; later lines go straight
+  // to Take's sink.
+  class BackendInPreparation
+  {
+  public:
+    explicit BackendInPreparation(DeviceChoice choice);
+    BackendInPreparation(const BackendInPreparation&) = delete;
+    BackendInPreparation& operator=(const BackendInPreparation&) = delete;
+
+    // Waits for the back end; rethrows what its creation threw. Once only.
+    std::unique_ptr<IBackend> Take(const LogSink& log);
+
+  private:
+    struct Relay
+    {
+      std::mutex mutex;
+      LogSink target;
+      bool passingOn = false;
+      std::vector<std::pair<LogLevel, std::string>> kept;
+    };
+    std::shared_ptr<Relay> relay_;
+    std::future<std::unique_ptr<IBackend>> creation_;
+  };
 }

@@ -262,9 +262,9 @@ namespace disc
     // and inside it none beyond `forceRegion` (the field reaches the band by the smoothing).
     RegistrationResult RegisterDeformably(const Image& cbct, const Image& moving, const Mask& valid,
                                           const Mask& forceRegion, const CaseInput& input,
-                                          const RunContext& context)
+                                          BackendInPreparation& preparing, const RunContext& context)
     {
-      auto backend = CreateBackend(input.params.device, context.GetLogSink());
+      auto backend = preparing.Take(context.GetLogSink());
       const IndexBox box = Grown(BoundingBox(valid), kDeformableMargin, cbct.geometry);
       const Image boxMoving = Crop(moving, box);
       const Mask boxValid = Crop(forceRegion, box);
@@ -354,6 +354,7 @@ namespace disc
     RefuseFlat(cbct, "CBCT");
 
     CaseResult result;
+    BackendInPreparation preparing(input.params.device);  // during the rigid stage
     const Mask fov = EstimateCbctFieldOfView(cbct, input.params.cbctPaddingValue);
     result.rigid = AlignRigidly(ct, cbct, fov, input.params, result.softTissue, context);
     result.seconds.Add(Stage::Rigid, result.rigid.seconds);
@@ -370,7 +371,7 @@ namespace disc
     context.Report(Stage::Deformable, 0, input.params.levels - 1, 0);
     step = Clock::now();
     const Mask forceRegion = ForceRegion(result.valid, input.params.fovMarginMm, context);
-    result.registration = RegisterDeformably(cbct, moving, result.valid, forceRegion, input, context);
+    result.registration = RegisterDeformably(cbct, moving, result.valid, forceRegion, input, preparing, context);
     const float outside = *std::min_element(ct.voxels.begin(), ct.voxels.end());
     result.deformedCt = ResampleThroughRigidAndField(ct, result.rigid.transform, result.registration.field, outside);
     result.seconds.Add(Stage::Deformable, SecondsSince(step));
