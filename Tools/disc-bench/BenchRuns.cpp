@@ -70,12 +70,12 @@ namespace disc
     }
 
     RunSummary RunRegistration(const BenchCase& c, Mode mode, DeviceChoice device, int repeat,
-                               bool cudaGraphs)
+                               bool cudaGraphs, const DownloadSet& outputs)
     {
       RegistrationParams params;
       params.mode = mode;
       params.device = device;
-      const RegistrationInputs inputs{&c.cbct, &c.ct, &c.valid};
+      const RegistrationInputs inputs{&c.cbct, &c.ct, &c.valid, outputs};
       RunSummary summary;
       summary.mode = ToString(mode);
       std::vector<double> walls;

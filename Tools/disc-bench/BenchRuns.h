@@ -36,8 +36,9 @@ namespace disc
 
     // One untimed warm-up run (module loading, first-touch), then `repeat` timed runs.
     // `cudaGraphs` off: the CUDA back end launches each kernel itself (for comparison).
+    // `outputs`: the results downloaded (all of them unless told).
     RunSummary RunRegistration(const BenchCase& c, Mode mode, DeviceChoice device, int repeat,
-                               bool cudaGraphs = true);
+                               bool cudaGraphs = true, const DownloadSet& outputs = DownloadSet());
 
     struct FieldDifference
     {

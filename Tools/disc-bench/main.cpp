@@ -250,11 +250,21 @@ int main(int argc, char** argv)
         const RunSummary cudaDiscNoGraphs =
           RunRegistration(c, Mode::Disc, DeviceChoice::Cuda, options.repeat, false);
         cudaDemons = RunRegistration(c, Mode::Demons, DeviceChoice::Cuda, options.repeat);
+        // What the plugin's jobs download (Plugin/RegistrationJob.cpp): the field and the
+        // corrected CBCT, not the warped CT or the a, b maps.
+        DownloadSet pluginOutputs;
+        pluginOutputs.warped = false;
+        pluginOutputs.maps = false;
+        const RunSummary cudaDiscPlugin =
+          RunRegistration(c, Mode::Disc, DeviceChoice::Cuda, options.repeat, true, pluginOutputs);
         PrintRun("CUDA DISC", cudaDisc, published * kPublishedDiscSeconds);
         PrintRun("CUDA DISC, no graphs", cudaDiscNoGraphs, published * kPublishedDiscSeconds);
+        PrintRun("CUDA DISC, the plugin's outputs (field, corrected CBCT)", cudaDiscPlugin,
+                 published * kPublishedDiscSeconds);
         PrintRun("CUDA plain demons", cudaDemons, published * kPublishedDemonsSeconds);
         WriteRun(json, "cudaDisc", cudaDisc, published * kPublishedDiscSeconds);
         WriteRun(json, "cudaDiscWithoutGraphs", cudaDiscNoGraphs, published * kPublishedDiscSeconds);
+        WriteRun(json, "cudaDiscPluginOutputs", cudaDiscPlugin, published * kPublishedDiscSeconds);
         WriteRun(json, "cudaDemons", cudaDemons, published * kPublishedDemonsSeconds);
       }
 
