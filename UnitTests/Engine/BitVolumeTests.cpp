@@ -41,7 +41,7 @@ namespace disc
       set.Reset(kSize);
       for (size_t v : voxels)
       {
-        set.Insert(v);
+        set.Insert(v / kSize[0], static_cast<int>(v % kSize[0]));
       }
       return set;
     }

@@ -18,7 +18,9 @@ namespace disc
     void Reset(const std::array<int, 3>& size);
     void Clear();
 
-    void Insert(size_t voxel) { Word(voxel) |= Bit(voxel); }
+    // Voxel x of row `row` (the row of (y, z) is y + z * size[1]): the caller walks rows, and
+    // a voxel index would cost a division per voxel here.
+    void Insert(size_t row, int x) { words_[row * wordsPerRow_ + (x >> 6)] |= uint64_t{1} << (x & 63); }
     bool Contains(size_t voxel) const { return (words_[WordIndex(voxel)] & Bit(voxel)) != 0; }
 
     // Bit k set where voxel (x0 + k, y, z) is in the set, for x0 <= x0 + k <= x1, x1 - x0 < 63.
@@ -76,7 +78,6 @@ namespace disc
       const size_t nx = size_[0];
       return voxel / nx * wordsPerRow_ + voxel % nx / 64;
     }
-    uint64_t& Word(size_t voxel) { return words_[WordIndex(voxel)]; }
     uint64_t Bit(size_t voxel) const { return uint64_t{1} << (voxel % size_[0] % 64); }
 
     std::array<int, 3> size_{{0, 0, 0}};

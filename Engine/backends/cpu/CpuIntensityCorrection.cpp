@@ -167,11 +167,11 @@ namespace disc
                                      settings.aMin, settings.aMax);
         if (masked)
         {
-          level.unknown.Insert(v);
+          level.unknown.Insert(row, static_cast<int>(v - row * nx));
         }
         else
         {
-          level.known.Insert(v);
+          level.known.Insert(row, static_cast<int>(v - row * nx));
           level.a[v] = a;
           level.b[v] = b;
         }
