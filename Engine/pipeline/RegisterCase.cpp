@@ -227,6 +227,8 @@ namespace disc
         radius[a] = static_cast<int>(std::lround(marginMm / valid.geometry.spacing[a]));
       }
       // The grid's faces are edges of the field of view too (a CBCT's end slices are its worst).
+      // On the valid box the faces that are not the grid's lie outside the valid voxels, so
+      // framing them changes nothing.
       Mask framed = valid;
       const auto& n = valid.geometry.size;
 #pragma omp parallel for schedule(static)
@@ -259,15 +261,16 @@ namespace disc
 
     // The deformable stage runs on the bounding box of the valid voxels only (a CBCT's field of
     // view may fill a small part of its grid); outside it there is no force and no correction,
-    // and inside it none beyond `forceRegion` (the field reaches the band by the smoothing).
+    // and inside it none beyond the FovMargin band (the field reaches the band by the smoothing).
+    // The band is eroded on the box too: on the real pair the box is 5% of the grid.
     RegistrationResult RegisterDeformably(const Image& cbct, const Image& moving, const Mask& valid,
-                                          const Mask& forceRegion, const CaseInput& input,
-                                          BackendInPreparation& preparing, const RunContext& context)
+                                          const CaseInput& input, BackendInPreparation& preparing,
+                                          const RunContext& context)
     {
-      auto backend = preparing.Take(context.GetLogSink());
       const IndexBox box = Grown(BoundingBox(valid), kDeformableMargin, cbct.geometry);
+      const Mask boxValid = ForceRegion(Crop(valid, box), input.params.fovMarginMm, context);
+      auto backend = preparing.Take(context.GetLogSink());
       const Image boxMoving = Crop(moving, box);
-      const Mask boxValid = Crop(forceRegion, box);
       // Over the engine's own mask, so the dHU it measures is the one it measured before.
       const Image boxFixed = FlattenShading(Crop(cbct, box), boxMoving, boxValid, input.params.shadingSigmaMm);
       RegistrationInputs inputs;
@@ -370,8 +373,7 @@ namespace disc
 
     context.Report(Stage::Deformable, 0, input.params.levels - 1, 0);
     step = Clock::now();
-    const Mask forceRegion = ForceRegion(result.valid, input.params.fovMarginMm, context);
-    result.registration = RegisterDeformably(cbct, moving, result.valid, forceRegion, input, preparing, context);
+    result.registration = RegisterDeformably(cbct, moving, result.valid, input, preparing, context);
     const float outside = *std::min_element(ct.voxels.begin(), ct.voxels.end());
     result.deformedCt = ResampleThroughRigidAndField(ct, result.rigid.transform, result.registration.field, outside);
     result.seconds.Add(Stage::Deformable, SecondsSince(step));
