@@ -44,3 +44,7 @@ $B/disc-report/disc-report --out $C/psr-2-2-1 $small_real --peers none --identit
   --shading-sigma 25 --patch-radius 2,2,1
 # The mask on the patch means was a throwaway CPU patch (DISC_PMHU=T in CpuIntensityCorrection.cpp,
 # not committed): pm-15, pm-25 are the same command as fin-paper-s25 with it.
+for p in 2,2,2 2,2,1; do
+  $B/disc-report/disc-report --out $C/real-pp-${p//,/-} --seeds none --real $S/pancreas-ct-cbct-001 --threads 2 \
+    --peers none --shading-sigma 25 --patch-radius $p
+done
