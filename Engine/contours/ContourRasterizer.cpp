@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <vector>
 
 namespace disc
 {
@@ -56,7 +56,7 @@ namespace disc
   Mask RasterizeContours(const std::vector<PlanarContour>& contours, const Geometry& grid, int* skipped)
   {
     Mask mask(grid, 0);
-    std::map<int, std::vector<std::vector<Point2>>> slices;
+    std::vector<std::vector<std::vector<Point2>>> slices(grid.size[2]);  // the polygons of each slice
     int rejected = 0;
     for (const auto& contour : contours)
     {
@@ -86,13 +86,12 @@ namespace disc
     }
     // Slices are independent, and a large structure takes a core long: the pancreas CT's body
     // outline (a 509x422x79 label) took 0.49 s.
-    std::vector<const std::pair<const int, std::vector<std::vector<Point2>>>*> work;
-    for (const auto& slice : slices)
-    {
-      work.push_back(&slice);
-    }
-    ParallelForDynamic(static_cast<int64_t>(work.size()), HardwareThreads(),
-                       [&](int64_t s) { FillSlice(work[s]->second, grid, work[s]->first, mask); }, 1);
+    ParallelForDynamic(grid.size[2], HardwareThreads(), [&](int64_t k) {
+      if (!slices[k].empty())
+      {
+        FillSlice(slices[k], grid, static_cast<int>(k), mask);
+      }
+    }, 1);
     if (skipped != nullptr)
     {
       *skipped = rejected;
