@@ -76,7 +76,7 @@ namespace disc
     // The normalised Gaussian of `difference` over the voxels `accepted` takes, on the coarse
     // grid; blocks no accepted voxel reaches get the accepted voxels' mean.
     std::vector<float> SmoothEstimate(const CoarseGrid& grid, const Geometry& fine, const std::vector<float>& difference,
-                                      const std::function<bool(size_t, int, int, int)>& accepted, int threads)
+                                      const std::function<bool(size_t)>& accepted, int threads)
     {
       const size_t count = static_cast<size_t>(grid.size[0]) * grid.size[1] * grid.size[2];
       std::vector<float> sum(count, 0.0f), weight(count, 0.0f);
@@ -90,7 +90,7 @@ namespace disc
             for (int i = 0; i < fine.size[0]; i++)
             {
               const size_t index = fine.Index(i, j, k);
-              if (accepted(index, i, j, k))
+              if (accepted(index))
               {
                 const size_t block = grid.Index(i / grid.factor[0], j / grid.factor[1], static_cast<int>(cz));
                 sum[block] += difference[index];
@@ -126,6 +126,27 @@ namespace disc
         estimate[b] = weight[b] >= reached ? sum[b] / weight[b] : mean;
       }
       return estimate;
+    }
+
+    // body(v, i, j, k) for each voxel v = (i, j, k) of `fine` that `take` accepts, slices in
+    // parallel.
+    template <typename Take, typename Body>
+    void ForEachVoxelWhere(const Geometry& fine, int threads, const Take& take, const Body& body)
+    {
+      ParallelFor(fine.size[2], threads, [&](int64_t slice) {
+        const int k = static_cast<int>(slice);
+        for (int j = 0; j < fine.size[1]; j++)
+        {
+          for (int i = 0; i < fine.size[0]; i++)
+          {
+            const size_t v = fine.Index(i, j, k);
+            if (take(v))
+            {
+              body(v, i, j, k);
+            }
+          }
+        }
+      });
     }
 
     float MedianOfSample(std::vector<float> sample)
@@ -167,27 +188,17 @@ namespace disc
     }
     const float median = MedianOfSample(std::move(sample));
     const CoarseGrid grid = MakeCoarseGrid(fine, sigmaMm);
-    const std::vector<float> first = SmoothEstimate(grid, fine, difference, [&](size_t v, int, int, int) {
+    const std::vector<float> first = SmoothEstimate(grid, fine, difference, [&](size_t v) {
       return softTissue(v) && std::abs(difference[v] - median) < kFirstPassClip;
     }, threads);
     // The second pass smooths what the first left (twicing): a Gaussian flattens a curved
     // shading and, at the body's edge, averages only the inner side; the residual's own smooth
     // part puts most of that back.
     std::vector<float> residual(voxels, 0.0f);
-    ParallelFor(fine.size[2], threads, [&](int64_t k) {
-      for (int j = 0; j < fine.size[1]; j++)
-      {
-        for (int i = 0; i < fine.size[0]; i++)
-        {
-          const size_t v = fine.Index(i, j, static_cast<int>(k));
-          if (softTissue(v))
-          {
-            residual[v] = difference[v] - Upsample(grid, first, i, j, static_cast<int>(k));
-          }
-        }
-      }
+    ForEachVoxelWhere(fine, threads, softTissue, [&](size_t v, int i, int j, int k) {
+      residual[v] = difference[v] - Upsample(grid, first, i, j, k);
     });
-    std::vector<float> second = SmoothEstimate(grid, fine, residual, [&](size_t v, int, int, int) {
+    std::vector<float> second = SmoothEstimate(grid, fine, residual, [&](size_t v) {
       return softTissue(v) && std::abs(residual[v]) < kSecondPassClip;
     }, threads);
     for (size_t b = 0; b < second.size(); b++)
@@ -197,19 +208,8 @@ namespace disc
 
     Image flattened = fixed;
     std::vector<float> shading(voxels, 0.0f);
-    ParallelFor(fine.size[2], threads, [&](int64_t k) {
-      for (int j = 0; j < fine.size[1]; j++)
-      {
-        for (int i = 0; i < fine.size[0]; i++)
-        {
-          const size_t v = fine.Index(i, j, static_cast<int>(k));
-          if (valid.voxels[v])
-          {
-            shading[v] = Upsample(grid, second, i, j, static_cast<int>(k));
-          }
-        }
-      }
-    });
+    ForEachVoxelWhere(fine, threads, [&](size_t v) { return valid.voxels[v] != 0; },
+                      [&](size_t v, int i, int j, int k) { shading[v] = Upsample(grid, second, i, j, k); });
     size_t validCount = 0;
     double shadingSum = 0;
     for (size_t v = 0; v < voxels; v++)
