@@ -48,3 +48,5 @@ for p in 2,2,2 2,2,1; do
   $B/disc-report/disc-report --out $C/real-pp-${p//,/-} --seeds none --real $S/pancreas-ct-cbct-001 --threads 2 \
     --peers none --shading-sigma 25 --patch-radius $p
 done
+# At the end of the stop (273168a), every peer:
+$B/disc-report/disc-report --out $C/paper-peers-273168a $cases --identity on --threads 2
