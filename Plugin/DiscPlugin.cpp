@@ -506,6 +506,7 @@ namespace disc
   {
     stopping_ = true;
     waits_.Stop(kAnswerWait);  // before Orthanc's HTTP server stops: its waiters answer now
+    RegistrationJob::CancelAllForStop();  // before Orthanc closes its index under their uploads
     forwards_.Stop();
     // Joined elsewhere: Orthanc holds its change-callback lock while it calls us, and submitting
     // a job takes that lock (JobSubmitted is signalled on the submitting thread), so joining the

@@ -11,6 +11,7 @@
 #include "RunContext.h"
 
 #include <chrono>
+#include <set>
 
 #ifndef DISC_PLUGIN_VERSION
 #error DISC_PLUGIN_VERSION must be defined by the build
@@ -86,6 +87,11 @@ namespace disc
     };
 
     JobSlots slots_;
+
+    // The jobs alive in this process, for CancelAllForStop.
+    std::mutex liveMutex_;
+    std::set<RegistrationJob*> live_;
+    std::atomic<bool> orthancStopping_{false};
 
     class SlotGuard
     {
@@ -172,14 +178,30 @@ namespace disc
     outcome_(std::move(outcome))
   {
     UpdateContent(BaseContent());
+    std::lock_guard<std::mutex> lock(liveMutex_);
+    live_.insert(this);
   }
 
   RegistrationJob::~RegistrationJob()
   {
+    {
+      std::lock_guard<std::mutex> lock(liveMutex_);
+      live_.erase(this);
+    }
     cancel_ = true;
     JoinWorker();
     // Orthanc deletes a job that never ran at shutdown: its waiter must not wait for ever.
     outcome_->Fail(ErrorKind::Cancelled, "the job was removed before it finished");
+  }
+
+  void RegistrationJob::CancelAllForStop()
+  {
+    std::lock_guard<std::mutex> lock(liveMutex_);
+    orthancStopping_ = true;
+    for (RegistrationJob* job : live_)
+    {
+      job->cancel_ = true;
+    }
   }
 
   void RegistrationJob::SetConcurrency(int slots)
@@ -219,7 +241,7 @@ namespace disc
     std::unique_lock<std::mutex> lock(mutex_);
     if (state_ == State::Idle)
     {
-      cancel_ = false;
+      cancel_ = orthancStopping_.load();
       state_ = State::Running;
       worker_ = std::thread(&RegistrationJob::Work, this);
     }

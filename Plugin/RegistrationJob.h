@@ -53,6 +53,12 @@ namespace disc
     static int WaitingCount();
     static int RunningCount();
 
+    // Orthanc is stopping: every job's worker stops at its next cancel check, and a job that
+    // starts after this starts cancelled. A worker left running would go on uploading while
+    // Orthanc closes its index. The registry entries stay this node's, and the recovery at the
+    // next start resubmits them (as after a crash).
+    static void CancelAllForStop();
+
   protected:
     OrthancPluginJobStepStatus Step() override;
     void Stop(OrthancPluginJobStopReason reason) override;
