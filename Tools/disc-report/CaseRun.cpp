@@ -127,6 +127,10 @@ namespace disc
     {
       outcome.identity = RunIdentity(options, c, tag, log);
     }
+    if (options.artefactFree)
+    {
+      outcome.artefactFree = RunArtefactFree(options, c, tag, log);
+    }
 
     log(LogLevel::Info, tag + ": scoring");
     EdgeMetric edges = [](const Image& a, const Image& b, const Mask& region) { return EdgeRmse(a, b, region); };

@@ -1,6 +1,7 @@
 #pragma once
 // One case of the report: simulate, register with DISC and with plain demons through the CT-CBCT
 // pipeline, score both against the truth, and draw the pictures.
+#include "ArtefactFreeRun.h"
 #include "CaseDiagnostics.h"
 #include "Evaluation.h"
 #include "IdentityRun.h"
@@ -45,6 +46,7 @@ namespace disc
     std::vector<std::string> peerFailures;  // "<peer>: <why>"
     CaseDiagnostics diagnostics;            // where the error lives, why DISC's mask rejects
     std::vector<IdentityOutcome> identity;  // --identity: the CBCT to its own primary
+    std::vector<ArtefactFreeOutcome> artefactFree;  // --artefact-free: the CT to the primary
   };
 
   // Simulates the seed's case and scores it; writes the pictures under <reportFolder>/seed-<seed>/.

@@ -12,7 +12,8 @@ namespace disc
     "usage: disc-report --out DIR [--seeds 1,2,3] [--size paper|small] [--model physics|analytic]\n"
     "                   [--spr X] [--threads N] [--real DIR [--real-shrink F]]\n"
     "                   [--case DIR]... [--peers elastix,plastimatch|none] [--peer-params DIR]\n"
-    "                   [--peer-timeout S] [--identity on|off] [--preset paper|defaults]\n"
+    "                   [--peer-timeout S] [--identity on|off] [--artefact-free on|off]\n"
+    "                   [--preset paper|defaults]\n"
     "                   [engine options]\n"
     "Simulates one case per seed, registers each with DISC and with plain demons through the\n"
     "CT-CBCT pipeline (ITK rigid pre-alignment, then the engine), scores both against the truth and\n"
@@ -27,6 +28,9 @@ namespace disc
     "elastix,plastimatch; parameter files in --peer-params, default the source tree's TestBed/peers).\n"
     "--identity on: also registers each CBCT to its own artefact-free primary (the truth is the\n"
     "identity) and reports how far the field moves.\n"
+    "--artefact-free on: also registers each CT to its case's artefact-free primary CBCT (the same\n"
+    "truth) and reports DISC's and demons' field error there: the deformation model's own share of\n"
+    "the error; the rest is what the CBCT's artefacts cost.\n"
     "--preset: every engine parameter from a preset (paper: the method as published), before\n"
     "the engine options that refine it.\n"
     "Engine options: every registration parameter under its disc-register option (disc-register\n"
@@ -179,6 +183,10 @@ namespace disc
       else if (a == "--preset")
       {
         o.params = cli::PresetParams(a, v);
+      }
+      else if (a == "--artefact-free")
+      {
+        o.artefactFree = OnOff(a, v);
       }
       else if (a == "--identity")
       {

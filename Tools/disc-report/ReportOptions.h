@@ -19,6 +19,7 @@ namespace disc
     RegistrationParams params;         // mode replaced per run (DISC, then plain demons)
     PeerSettings peers;                // other programs on the same cases (names empty: none)
     bool identity = false;             // also register each CBCT to its own primary (truth = identity)
+    bool artefactFree = false;         // also register each CT to its case's artefact-free primary
     int threads = 0;
     std::string realCase;              // the shared pancreas CT/CBCT folder, scored when given
     int realShrink = 1;                // in-plane block averaging of the real CBCT (CPU time)

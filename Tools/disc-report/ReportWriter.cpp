@@ -253,6 +253,22 @@ namespace disc
                 FormatNumber(i.rigidMm, 2) + " | " + FormatNumber(i.seconds, 1) + " |\n";
         }
       }
+      if (!c.artefactFree.empty())
+      {
+        md += "\nThe CT registered to the artefact-free primary CBCT inside the same field of view (the same truth): "
+              "the deformation model's own error; the rest of the error with the CBCT is the artefacts' share.\n\n"
+              "| method | with the CBCT, mean / p95 (mm) | artefact-free, mean / p95 (mm) | artefacts' share of the mean "
+              "| seconds |\n|---|---|---|---|---|\n";
+        for (const auto& a : c.artefactFree)
+        {
+          const ResultScores* r = FindResult(c, a.method);
+          const double withCbct = r ? r->fieldErrorBody.mean : NAN;
+          md += "| " + a.method + " | " +
+                (r ? FormatNumber(withCbct, 2) + " / " + FormatNumber(r->fieldErrorBody.p95, 2) : "n/a") + " | " +
+                FormatNumber(a.error.mean, 2) + " / " + FormatNumber(a.error.p95, 2) + " | " +
+                FormatNumber(withCbct - a.error.mean, 2) + " mm | " + FormatNumber(a.seconds, 1) + " |\n";
+        }
+      }
       return md + "\n";
     }
 
@@ -319,6 +335,14 @@ namespace disc
         e["rigidDegrees"] = i.rigidDegrees;
         e["rigidMm"] = i.rigidMm;
         j["identity"].append(e);
+      }
+      for (const auto& a : c.artefactFree)
+      {
+        Json::Value e;
+        e["method"] = a.method;
+        e["seconds"] = a.seconds;
+        e["fieldErrorBody"] = Stats(a.error);
+        j["artefactFree"].append(e);
       }
       return j;
     }

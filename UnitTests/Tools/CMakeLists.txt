@@ -1,5 +1,6 @@
 # disc-tools-tests: the command-line tools: disc-register run as a child process, and the
-# tools' shared option parsing; with the DICOM layer, disc-register on DICOM folders too.
+# tools' shared option parsing; with the DICOM layer, disc-register on DICOM folders too; with
+# the test bed's pictures, disc-report with its elastix peer.
 if(NOT DISC_WITH_ITK)
   return()
 endif()
@@ -12,4 +13,10 @@ if(TARGET disc_dicom)
 endif()
 target_compile_definitions(disc-tools-tests PRIVATE DISC_REGISTER_PATH="$<TARGET_FILE:disc-register>")
 add_dependencies(disc-tools-tests disc-register)
+if(TARGET disc-report)
+  target_sources(disc-tools-tests PRIVATE ReportToolTests.cpp)
+  target_compile_definitions(disc-tools-tests PRIVATE DISC_REPORT_PATH="$<TARGET_FILE:disc-report>"
+                                                      DISC_SIMULATE_PATH="$<TARGET_FILE:disc-simulate>")
+  add_dependencies(disc-tools-tests disc-report disc-simulate)
+endif()
 gtest_discover_tests(disc-tools-tests DISCOVERY_TIMEOUT 60)

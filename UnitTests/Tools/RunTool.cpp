@@ -7,9 +7,9 @@
 
 namespace disc
 {
-  ToolOutcome RunDiscRegister(const std::string& arguments)
+  ToolOutcome RunTool(const std::string& executable, const std::string& arguments)
   {
-    const std::string command = std::string(DISC_REGISTER_PATH) + " " + arguments + " 2>&1";
+    const std::string command = executable + " " + arguments + " 2>&1";
     ToolOutcome outcome;
     FILE* pipe = popen(command.c_str(), "r");
     std::array<char, 4096> buffer;
@@ -20,5 +20,10 @@ namespace disc
     const int status = pclose(pipe);
     outcome.exitCode = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     return outcome;
+  }
+
+  ToolOutcome RunDiscRegister(const std::string& arguments)
+  {
+    return RunTool(DISC_REGISTER_PATH, arguments);
   }
 }

@@ -1,5 +1,6 @@
 #pragma once
-// disc-register run as a child process: its exit code and what it printed (stdout and stderr).
+// The project's command-line tools run as child processes: exit code and what they printed
+// (stdout and stderr).
 #include <string>
 
 namespace disc
@@ -10,5 +11,6 @@ namespace disc
     std::string output;
   };
 
+  ToolOutcome RunTool(const std::string& executable, const std::string& arguments);
   ToolOutcome RunDiscRegister(const std::string& arguments);
 }
