@@ -3,6 +3,7 @@
 #include "Exception.h"
 #include "Pyramid.h"
 #include "StoppingRule.h"
+#include "backends/cpu/CpuParallel.h"
 
 #include <algorithm>
 #include <chrono>
@@ -48,6 +49,23 @@ namespace disc
         throw Exception(ErrorKind::BadInput,
                         "the CT and the CBCT share no voxel with data: nothing to register");
       }
+    }
+
+    // The input CBCT where no voxel is valid, the correction elsewhere; slice by slice on all
+    // cores: at 512x512x136 one core took a few tens of milliseconds after the levels.
+    void KeepInputOutsideValid(const Image& fixed, const Mask& valid, Image& corrected)
+    {
+      const size_t slice = static_cast<size_t>(fixed.geometry.size[0]) * fixed.geometry.size[1];
+      ParallelFor(fixed.geometry.size[2], HardwareThreads(), [&](int64_t k) {
+        const size_t end = (k + 1) * slice;
+        for (size_t v = k * slice; v < end; v++)
+        {
+          if (!valid.voxels[v])
+          {
+            corrected.voxels[v] = fixed.voxels[v];
+          }
+        }
+      });
     }
 
     // Share of the work done by each level, by voxel count (iterations cost about the same).
@@ -186,13 +204,7 @@ namespace disc
     if (wanted.corrected)
     {
       result.correctedFixed = backend_.DownloadCorrected();
-      for (size_t v = 0; v < result.correctedFixed.voxels.size(); v++)
-      {
-        if (!inputs.valid->voxels[v])
-        {
-          result.correctedFixed.voxels[v] = inputs.fixed->voxels[v];
-        }
-      }
+      KeepInputOutsideValid(*inputs.fixed, *inputs.valid, result.correctedFixed);
     }
     if (wanted.maps)
     {

@@ -101,6 +101,23 @@ namespace disc
           cuda::DownloadStaged(image.voxels, device.Get(), n, stream.Get());
           sink = image.voxels[n / 2];
         });
+        // The back end's path: the vector was touched while the levels ran.
+        std::vector<float> touched(n);
+        step("one image: staged copy into a touched vector", [&]() {
+          cuda::DownloadStaged(touched, device.Get(), n, stream.Get());
+        });
+        // Pinning the touched vector in place instead, so the DMA writes it directly.
+        step("one image: cudaHostRegister of a touched vector", [&]() {
+          CheckCuda(cudaHostRegister(touched.data(), n * sizeof(float), cudaHostRegisterDefault),
+                    "cudaHostRegister");
+        });
+        step("one image: DMA into the registered vector", [&]() {
+          CheckCuda(cudaMemcpy(touched.data(), device.Get(), n * sizeof(float), cudaMemcpyDeviceToHost),
+                    "registered download");
+        });
+        step("one image: cudaHostUnregister", [&]() {
+          CheckCuda(cudaHostUnregister(touched.data()), "cudaHostUnregister");
+        });
         PinnedBuffer<float> pinned(n);
         step("one image: DMA into page-locked memory only", [&]() {
           CheckCuda(cudaMemcpy(pinned.Get(), device.Get(), n * sizeof(float),
