@@ -97,12 +97,14 @@ namespace disc
     void LaunchConvolve(FieldPair field, Extent extent, int axis, const float* weights,
                         int taps, const int* halt, cudaStream_t stream)
     {
-      // Along x a warp already reads one contiguous row; along y and z a thread takes four
-      // outputs, so each sample is loaded once per four instead of once per output.
+      // A thread takes several outputs, so each sample is loaded once per group of outputs
+      // instead of once per output: two along x (one output per thread had the x pass at 0.72
+      // against 0.48 ms at 512x512x136 on an H100, four was no faster), four along y and z
+      // (eight was no faster along z and slower along y).
       switch (axis)
       {
         case 0:
-          Convolve<0, 1>(field, extent, weights, taps, halt, stream);
+          Convolve<0, 2>(field, extent, weights, taps, halt, stream);
           break;
         case 1:
           Convolve<1, 4>(field, extent, weights, taps, halt, stream);
