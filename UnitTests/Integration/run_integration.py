@@ -331,7 +331,10 @@ def test_bad_requests(case, content):
 def test_unusable_series(case, content):
     print("An unusable series fails its job cleanly, with nothing written")
     broken = upload_folder(os.path.join(case, "cbct-broken"))
-    time.sleep(3)  # let it become stable: the automatic path must ignore it (not a CBCT)
+    # Once stable, the automatic path must skip it (not a CBCT) and say so in /disc/status.
+    series = broken[0]["ParentSeries"]
+    wait_for(lambda: any(e["Series"] == series for e in get("/disc/status").get("Events", [])), 60,
+             "the automatic path's verdict on the broken series")
     jobs_before = len(disc_jobs())
     count = instance_count()
     # Not a CBCT by the rules ("Incomplete scan" by "Acme"): forced, so that its job reads it.
