@@ -28,3 +28,7 @@ for r in 5,5,2 10,10,4 20,20,8; do
 done
 # The active force (the CT's gradient only):
 $R --out paper-force-active $PAPER --peers none --identity on --threads 2 --force active
+$R --out paper-force-active-stop-relative-0.1 $PAPER --peers none --identity on --threads 2 --force active --stop-relative 0.1
+# Noise-aware a (throwaway: DISC_NOISE_VAR subtracted from the patch variance of S in PatchCoefficients):
+DISC_NOISE_VAR=430 $R --out seed1-noise-aware-a --case $C/phantom-seed1 --peers none --identity on --threads 2
+DISC_NOISE_VAR=790 $R --out pelvic-noise-aware-a --case $C/pelvic-seed3 --peers none --identity on --threads 2
