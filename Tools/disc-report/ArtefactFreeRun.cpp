@@ -1,6 +1,6 @@
 #include "ArtefactFreeRun.h"
 
-#include "RegisterCase.h"
+#include "FieldOnlyRun.h"
 
 #include <algorithm>
 
@@ -37,18 +37,10 @@ namespace disc
     const Image primary = PrimaryInFieldOfView(c, padding);
     for (Mode mode : {Mode::Disc, Mode::Demons})
     {
-      RegistrationParams params = options.params;
-      params.mode = mode;
-      params.cbctPaddingValue = padding;
       ArtefactFreeOutcome o;
-      o.method = mode == Mode::Disc ? "DISC" : "demons";
+      o.method = MethodName(mode);
       log(LogLevel::Info, tag + ": " + o.method + ", the CT to the artefact-free primary");
-      CaseInput input;
-      input.ct = &c.ct;
-      input.cbct = &primary;
-      input.params = params;
-      input.outputs = {true, false, false, false};
-      const CaseResult r = RegisterCase(input, RunContext());
+      const CaseResult r = RegisterFieldOnly(options, mode, c.ct, primary, padding);
       o.seconds = r.totalSeconds;
       o.error = FieldError(r.CompositeField(), c.truth, body);
       outcomes.push_back(o);

@@ -4,7 +4,7 @@ if(NOT DISC_WITH_ITK OR NOT TARGET disc_testbed_png)
   return()
 endif()
 add_executable(disc-report main.cpp ReportOptions.cpp CaseRun.cpp ReportWriter.cpp PeerRuns.cpp CasePeers.cpp
-                           CaseDiagnostics.cpp IdentityRun.cpp ArtefactFreeRun.cpp)
+                           CaseDiagnostics.cpp IdentityRun.cpp ArtefactFreeRun.cpp FieldOnlyRun.cpp)
 # The peers' parameter files (elastix, plastimatch) are read from the source tree.
 target_compile_definitions(disc-report PRIVATE DISC_PEER_PARAMETER_FOLDER="${PROJECT_SOURCE_DIR}/TestBed/peers")
 target_link_libraries(disc-report PRIVATE disc_pipeline disc_testbed_io disc_testbed_png disc_cli)

@@ -3,6 +3,7 @@
 #include "CannyEdges.h"
 #include "CasePeers.h"
 #include "FieldMetrics.h"
+#include "FieldOnlyRun.h"
 #include "Pictures.h"
 #include "PngWriter.h"
 
@@ -93,7 +94,7 @@ namespace disc
     {
       RegistrationParams params = options.params;
       params.mode = mode;
-      const std::string name = mode == Mode::Disc ? "DISC" : "demons";
+      const std::string name = MethodName(mode);
       log(LogLevel::Info, tag + ": registering with " + name);
       const RunContext context(
         [&](LogLevel level, const std::string& m) {

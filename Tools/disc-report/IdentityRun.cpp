@@ -1,6 +1,6 @@
 #include "IdentityRun.h"
 
-#include "RegisterCase.h"
+#include "FieldOnlyRun.h"
 
 #include <cmath>
 
@@ -14,17 +14,10 @@ namespace disc
     const DisplacementField zero(c.cbct.geometry);
     for (Mode mode : {Mode::Disc, Mode::Demons})
     {
-      RegistrationParams params = options.params;
-      params.mode = mode;
       IdentityOutcome o;
-      o.method = mode == Mode::Disc ? "DISC" : "demons";
+      o.method = MethodName(mode);
       log(LogLevel::Info, tag + ": " + o.method + ", CBCT to its own primary");
-      CaseInput input;
-      input.ct = &c.cbctPrimary;
-      input.cbct = &c.cbct;
-      input.params = params;
-      input.outputs = {true, false, false, false};
-      const CaseResult r = RegisterCase(input, RunContext());
+      const CaseResult r = RegisterFieldOnly(options, mode, c.cbctPrimary, c.cbct, options.params.cbctPaddingValue);
       o.seconds = r.totalSeconds;
       o.motion = FieldError(r.CompositeField(), zero, body);
       o.deformable = FieldError(r.registration.field, zero, body);
