@@ -76,7 +76,7 @@ namespace disc
       const Json::Value* elastix = Result(c, "elastix");
       const Json::Value* demons = Result(c, "demons");
       ASSERT_TRUE(elastix && demons);
-      EXPECT_LT((*elastix)["fieldErrorBody"]["meanMm"].asDouble(), 10.0);  // 4.7 mm measured
+      EXPECT_LT((*elastix)["fieldErrorBody"]["meanMm"].asDouble(), 10.0);  // 2.2 mm measured
 
       const Json::Value& artefactFree = c["diagnostics"]["artefactFree"];
       ASSERT_EQ(artefactFree.size(), 2u);
