@@ -13,3 +13,4 @@ $R --out paper-peers-a2d8b5d $PAPER --identity on --threads 2
 for W in 0.1 10 100 1000 10000; do
   $R --out paper-elastix-bending-$W $PAPER --peers elastix --peer-params P-$W --threads 2
 done
+$R --out paper-peers-8ef9cc7 $PAPER --identity on --threads 2   # every peer, final setting
