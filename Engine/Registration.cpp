@@ -51,19 +51,14 @@ namespace disc
       }
     }
 
-    // The input CBCT where no voxel is valid, the correction elsewhere; slice by slice on all
-    // cores: at 512x512x136 one core took a few tens of milliseconds after the levels.
+    // The input CBCT where no voxel is valid, the correction elsewhere; on all cores: at
+    // 512x512x136 one core took a few tens of milliseconds after the levels.
     void KeepInputOutsideValid(const Image& fixed, const Mask& valid, Image& corrected)
     {
-      const size_t slice = static_cast<size_t>(fixed.geometry.size[0]) * fixed.geometry.size[1];
-      ParallelFor(fixed.geometry.size[2], HardwareThreads(), [&](int64_t k) {
-        const size_t end = (k + 1) * slice;
-        for (size_t v = k * slice; v < end; v++)
+      ParallelFor(static_cast<int64_t>(fixed.voxels.size()), HardwareThreads(), [&](int64_t v) {
+        if (!valid.voxels[v])
         {
-          if (!valid.voxels[v])
-          {
-            corrected.voxels[v] = fixed.voxels[v];
-          }
+          corrected.voxels[v] = fixed.voxels[v];
         }
       });
     }
