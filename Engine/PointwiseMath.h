@@ -151,6 +151,15 @@ namespace disc
     return (next - previous) / (span * spacing);
   }
 
+  // One axis of MaskedGradient: a neighbour that is missing (outside the volume or not valid)
+  // is replaced by the voxel itself.
+  DISC_HD inline float MaskedDifference(bool lowOk, float low, float centre, bool highOk,
+                                        float high, float spacing)
+  {
+    return CentralDifference(lowOk ? low : centre, highOk ? high : centre, !lowOk, !highOk,
+                             spacing);
+  }
+
   // Gradient (HU/mm along the image axes) by central differences over valid neighbours only:
   // where a neighbour is outside the volume or not valid, the voxel itself stands in for it,
   // so the edge of the CBCT field of view creates no force.
@@ -167,9 +176,9 @@ namespace disc
     {
       const bool lowOk = position[axis] > 0 && valid[centre - stride[axis]];
       const bool highOk = position[axis] + 1 < size[axis] && valid[centre + stride[axis]];
-      const float previous = lowOk ? f[centre - stride[axis]] : f[centre];
-      const float next = highOk ? f[centre + stride[axis]] : f[centre];
-      g[axis] = CentralDifference(previous, next, !lowOk, !highOk, spacing[axis]);
+      g[axis] = MaskedDifference(lowOk, lowOk ? f[centre - stride[axis]] : 0.0f, f[centre],
+                                 highOk, highOk ? f[centre + stride[axis]] : 0.0f,
+                                 spacing[axis]);
     }
   }
 

@@ -10,41 +10,91 @@ namespace disc
   {
     namespace
     {
-      __global__ void DemonsUpdateKernel(const float* __restrict__ fixed,
-                                         const float* __restrict__ warped,
-                                         const uint8_t* __restrict__ valid, Extent e,
-                                         float3 spacing, float invK, ForceType force,
-                                         float minDifference, FieldPair u, double* sums,
-                                         const int* halt)
+      // A block of 32 x 8 columns marches along z through kMarchZ voxels. Each thread keeps
+      // planes k - 1, k and k + 1 of its column in registers, so the z neighbours are read
+      // once instead of three times, and adds its sums behind l(k) once for all its voxels
+      // (one block-wide sum per kMarchZ planes instead of per two).
+      constexpr int kMarchX = 32;
+      constexpr int kMarchY = 8;
+      constexpr int kMarchZ = 8;
+
+      struct ColumnVoxel
       {
-        __shared__ double scratch[256 / 32];
+        float s = 0;
+        float w = 0;
+        bool valid = false;
+      };
+
+      // Voxel (column, k) of S and W; beyond the volume's z range it is not valid.
+      __device__ inline ColumnVoxel LoadColumnVoxel(const float* __restrict__ fixed,
+                                                    const float* __restrict__ warped,
+                                                    const uint8_t* __restrict__ valid,
+                                                    const Extent& e, size_t column, int k)
+      {
+        ColumnVoxel c;
+        if (k >= 0 && k < e.nz)
+        {
+          const size_t v = static_cast<size_t>(k) * e.nx * e.ny + column;
+          c.valid = valid[v] != 0;
+          c.s = fixed[v];
+          c.w = warped[v];
+        }
+        return c;
+      }
+
+      __global__ void __launch_bounds__(kMarchX* kMarchY)
+        DemonsUpdateKernel(const float* __restrict__ fixed, const float* __restrict__ warped,
+                           const uint8_t* __restrict__ valid, Extent e, float3 spacing,
+                           float invK, ForceType force, float minDifference, FieldPair u,
+                           double* sums, const int* halt)
+      {
+        __shared__ double scratch[kMarchX * kMarchY / 32];
         if (Halted(halt))
         {
           return;
         }
-        const int i = blockIdx.x * blockDim.x + threadIdx.x;
-        const int j = blockIdx.y * blockDim.y + threadIdx.y;
-        const int k = blockIdx.z * blockDim.z + threadIdx.z;
+        const int i = blockIdx.x * kMarchX + threadIdx.x;
+        const int j = blockIdx.y * kMarchY + threadIdx.y;
+        const int z0 = blockIdx.z * kMarchZ, z1 = min(z0 + kMarchZ, e.nz);
         double update = 0, magnitude = 0;
-        if (i < e.nx && j < e.ny && k < e.nz)
+        if (i < e.nx && j < e.ny)
         {
-          const size_t v = (static_cast<size_t>(k) * e.ny + j) * e.nx + i;
-          const float field[3] = {u.in[0][v], u.in[1][v], u.in[2][v]};
-          float step[3] = {0, 0, 0};
-          if (valid[v])
+          const size_t column = static_cast<size_t>(j) * e.nx + i;
+          const size_t row = e.nx;
+          ColumnVoxel below = LoadColumnVoxel(fixed, warped, valid, e, column, z0 - 1);
+          ColumnVoxel here = LoadColumnVoxel(fixed, warped, valid, e, column, z0);
+          for (int k = z0; k < z1; k++)
           {
-            const float h[3] = {spacing.x, spacing.y, spacing.z};
-            float gradS[3], gradW[3];
-            MaskedGradient(fixed, valid, e.nx, e.ny, e.nz, i, j, k, h, gradS);
-            MaskedGradient(warped, valid, e.nx, e.ny, e.nz, i, j, k, h, gradW);
-            DemonsStep(force, warped[v] - fixed[v], gradS, gradW, invK, minDifference,
-                       step);
-            magnitude = sqrtf(field[0] * field[0] + field[1] * field[1] + field[2] * field[2]);
-            update = sqrtf(step[0] * step[0] + step[1] * step[1] + step[2] * step[2]);
-          }
-          for (int c = 0; c < 3; c++)
-          {
-            u.out[c][v] = field[c] + step[c];
+            const ColumnVoxel above = LoadColumnVoxel(fixed, warped, valid, e, column, k + 1);
+            const size_t v = static_cast<size_t>(k) * e.nx * e.ny + column;
+            const float field[3] = {u.in[0][v], u.in[1][v], u.in[2][v]};
+            float step[3] = {0, 0, 0};
+            if (here.valid)
+            {
+              const bool xLow = i > 0 && valid[v - 1], xHigh = i + 1 < e.nx && valid[v + 1];
+              const bool yLow = j > 0 && valid[v - row], yHigh = j + 1 < e.ny && valid[v + row];
+              const float gradS[3] = {
+                MaskedDifference(xLow, xLow ? fixed[v - 1] : 0.0f, here.s, xHigh,
+                                 xHigh ? fixed[v + 1] : 0.0f, spacing.x),
+                MaskedDifference(yLow, yLow ? fixed[v - row] : 0.0f, here.s, yHigh,
+                                 yHigh ? fixed[v + row] : 0.0f, spacing.y),
+                MaskedDifference(below.valid, below.s, here.s, above.valid, above.s, spacing.z)};
+              const float gradW[3] = {
+                MaskedDifference(xLow, xLow ? warped[v - 1] : 0.0f, here.w, xHigh,
+                                 xHigh ? warped[v + 1] : 0.0f, spacing.x),
+                MaskedDifference(yLow, yLow ? warped[v - row] : 0.0f, here.w, yHigh,
+                                 yHigh ? warped[v + row] : 0.0f, spacing.y),
+                MaskedDifference(below.valid, below.w, here.w, above.valid, above.w, spacing.z)};
+              DemonsStep(force, here.w - here.s, gradS, gradW, invK, minDifference, step);
+              magnitude += sqrtf(field[0] * field[0] + field[1] * field[1] + field[2] * field[2]);
+              update += sqrtf(step[0] * step[0] + step[1] * step[1] + step[2] * step[2]);
+            }
+            for (int c = 0; c < 3; c++)
+            {
+              u.out[c][v] = field[c] + step[c];
+            }
+            below = here;
+            here = above;
           }
         }
         BlockAtomicAdd(update, sums + 0, scratch);
@@ -57,7 +107,9 @@ namespace disc
                             int forceType, float minDifference, FieldPair field, double* sums,
                             const int* halt, cudaStream_t stream)
     {
-      DemonsUpdateKernel<<<VolumeGrid(extent), VolumeBlock(), 0, stream>>>(
+      const dim3 grid((extent.nx + kMarchX - 1) / kMarchX, (extent.ny + kMarchY - 1) / kMarchY,
+                      (extent.nz + kMarchZ - 1) / kMarchZ);
+      DemonsUpdateKernel<<<grid, dim3(kMarchX, kMarchY), 0, stream>>>(
         fixed, warped, valid, extent, make_float3(spacing[0], spacing[1], spacing[2]), invK,
         static_cast<ForceType>(forceType), minDifference, field, sums, halt);
       CheckLaunch("DemonsUpdateKernel");
