@@ -42,6 +42,27 @@ namespace disc
         return c;
       }
 
+      // Which in-plane neighbours of a voxel are inside the volume and valid: the same for the
+      // gradients of S and of W.
+      struct PlaneNeighbours
+      {
+        bool xLow, xHigh, yLow, yHigh;
+      };
+
+      // MaskedGradient of image f at voxel v, whose column's values below, here and above
+      // (with their validity) the thread already holds.
+      __device__ inline void ColumnGradient(const float* __restrict__ f, size_t v, size_t row,
+                                            const PlaneNeighbours& n, bool belowOk, float below,
+                                            float here, bool aboveOk, float above,
+                                            float3 spacing, float g[3])
+      {
+        g[0] = MaskedDifference(n.xLow, n.xLow ? f[v - 1] : 0.0f, here, n.xHigh,
+                                n.xHigh ? f[v + 1] : 0.0f, spacing.x);
+        g[1] = MaskedDifference(n.yLow, n.yLow ? f[v - row] : 0.0f, here, n.yHigh,
+                                n.yHigh ? f[v + row] : 0.0f, spacing.y);
+        g[2] = MaskedDifference(belowOk, below, here, aboveOk, above, spacing.z);
+      }
+
       __global__ void __launch_bounds__(kMarchX* kMarchY)
         DemonsUpdateKernel(const float* __restrict__ fixed, const float* __restrict__ warped,
                            const uint8_t* __restrict__ valid, Extent e, float3 spacing,
@@ -71,20 +92,13 @@ namespace disc
             float step[3] = {0, 0, 0};
             if (here.valid)
             {
-              const bool xLow = i > 0 && valid[v - 1], xHigh = i + 1 < e.nx && valid[v + 1];
-              const bool yLow = j > 0 && valid[v - row], yHigh = j + 1 < e.ny && valid[v + row];
-              const float gradS[3] = {
-                MaskedDifference(xLow, xLow ? fixed[v - 1] : 0.0f, here.s, xHigh,
-                                 xHigh ? fixed[v + 1] : 0.0f, spacing.x),
-                MaskedDifference(yLow, yLow ? fixed[v - row] : 0.0f, here.s, yHigh,
-                                 yHigh ? fixed[v + row] : 0.0f, spacing.y),
-                MaskedDifference(below.valid, below.s, here.s, above.valid, above.s, spacing.z)};
-              const float gradW[3] = {
-                MaskedDifference(xLow, xLow ? warped[v - 1] : 0.0f, here.w, xHigh,
-                                 xHigh ? warped[v + 1] : 0.0f, spacing.x),
-                MaskedDifference(yLow, yLow ? warped[v - row] : 0.0f, here.w, yHigh,
-                                 yHigh ? warped[v + row] : 0.0f, spacing.y),
-                MaskedDifference(below.valid, below.w, here.w, above.valid, above.w, spacing.z)};
+              const PlaneNeighbours n{i > 0 && valid[v - 1], i + 1 < e.nx && valid[v + 1],
+                                      j > 0 && valid[v - row], j + 1 < e.ny && valid[v + row]};
+              float gradS[3], gradW[3];
+              ColumnGradient(fixed, v, row, n, below.valid, below.s, here.s, above.valid, above.s,
+                             spacing, gradS);
+              ColumnGradient(warped, v, row, n, below.valid, below.w, here.w, above.valid, above.w,
+                             spacing, gradW);
               DemonsStep(force, here.w - here.s, gradS, gradW, invK, minDifference, step);
               magnitude += sqrtf(field[0] * field[0] + field[1] * field[1] + field[2] * field[2]);
               update += sqrtf(step[0] * step[0] + step[1] * step[1] + step[2] * step[2]);
@@ -107,9 +121,8 @@ namespace disc
                             int forceType, float minDifference, FieldPair field, double* sums,
                             const int* halt, cudaStream_t stream)
     {
-      const dim3 grid((extent.nx + kMarchX - 1) / kMarchX, (extent.ny + kMarchY - 1) / kMarchY,
-                      (extent.nz + kMarchZ - 1) / kMarchZ);
-      DemonsUpdateKernel<<<grid, dim3(kMarchX, kMarchY), 0, stream>>>(
+      DemonsUpdateKernel<<<MarchGrid(extent, kMarchX, kMarchY, kMarchZ), dim3(kMarchX, kMarchY), 0,
+                           stream>>>(
         fixed, warped, valid, extent, make_float3(spacing[0], spacing[1], spacing[2]), invK,
         static_cast<ForceType>(forceType), minDifference, field, sums, halt);
       CheckLaunch("DemonsUpdateKernel");

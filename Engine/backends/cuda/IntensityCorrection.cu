@@ -515,9 +515,8 @@ namespace disc
     {
       if (patchRadius == std::array<int, 3>{{1, 1, 1}})  // the default 3x3x3 patch
       {
-        const dim3 grid((extent.nx + kMarchX - 1) / kMarchX, (extent.ny + kMarchY - 1) / kMarchY,
-                        (extent.nz + kMarchZ - 1) / kMarchZ);
-        CoefficientsMarchKernel<<<grid, dim3(kMarchX, kMarchY), 0, stream>>>(
+        CoefficientsMarchKernel<<<MarchGrid(extent, kMarchX, kMarchY, kMarchZ), dim3(kMarchX, kMarchY), 0,
+                                  stream>>>(
           fixed, warped, valid, extent, hu0, aMin, aMax, a, b, state, progress, halt);
       }
       else

@@ -18,11 +18,17 @@ namespace disc
       return dim3(32, 4, 2);
     }
 
+    // Blocks of x by y columns, each through z planes (z = the block's own depth for a block of
+    // one voxel per thread), covering the volume.
+    inline dim3 MarchGrid(const Extent& e, int x, int y, int z)
+    {
+      return dim3((e.nx + x - 1) / x, (e.ny + y - 1) / y, (e.nz + z - 1) / z);
+    }
+
     inline dim3 VolumeGrid(const Extent& e)
     {
       const dim3 block = VolumeBlock();
-      return dim3((e.nx + block.x - 1) / block.x, (e.ny + block.y - 1) / block.y,
-                  (e.nz + block.z - 1) / block.z);
+      return MarchGrid(e, block.x, block.y, block.z);
     }
 
     // 1-D launches with a grid-stride loop, capped so small volumes do not launch idle blocks.
