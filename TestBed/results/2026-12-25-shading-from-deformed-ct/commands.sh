@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# The runs behind README.md (seventh session, 2026-12-25, main f4e312c plus the PatchCoefficients
-# change): disc-register / disc-eval on the CPU, 2 cores. Cases in /tmp/acc2, simulated with the
+# The runs behind README.md (seventh session, 2026-12-25, main f4e312c; the first registrations of the
+# phantom seed 1 and the pelvic CT ran before f4e312c, every other run with f4e312c plus the one-division
+# PatchCoefficients patch of ../2026-12-25-gpu/, which leaves the field error as it was): disc-register /
+# disc-eval on the CPU, 2 cores. Cases in /tmp/acc2, simulated with the
 # `sim` lines of ../2026-12-22-delivered/commands.sh. The prototype needs Debian's python3-scipy.
 set -euo pipefail
 mkdir -p build/Tools-copy
